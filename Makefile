@@ -1,0 +1,58 @@
+# inkedu: two commands do all set-up.
+#   make demo   render the bundled meshes in every mode -> out/demo_compare.png
+#   make test   run the test suite (unit, render, notebooks, browser)
+# Each target bootstraps what it needs: Debian GL libraries (apt-get as root,
+# otherwise the exact command is printed) and a .venv with inkedu installed editable.
+
+PYTHON ?= python3
+VENV   := .venv
+PY     := $(VENV)/bin/python
+STAMP  := $(VENV)/.inkedu-installed
+PYTEST_ARGS ?=
+
+.PHONY: demo test lab bench sysdeps-gl sysdeps-browser venv data clean help
+
+help:
+	@echo "make demo    render a bundled mesh in every mode -> out/demo_compare.png"
+	@echo "make test    run all tests (installs what they need)"
+	@echo "make lab     open JupyterLab on notebooks/"
+	@echo "make bench   curvature and renderer benchmarks (ratios against peers)"
+
+sysdeps-gl:
+	@tools/sysdeps.sh gl
+
+sysdeps-browser:
+	@tools/sysdeps.sh browser
+
+$(STAMP): pyproject.toml
+	@test -x $(PY) || $(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install -q --upgrade pip
+	$(PY) -m pip install -q -e ".[test]"
+	$(PY) -m ipykernel install --sys-prefix --name python3 --display-name "Python 3 (ipykernel)" >/dev/null
+	@touch $@
+
+venv: $(STAMP)
+
+demo: sysdeps-gl $(STAMP)
+	@mkdir -p out
+	$(PY) -m inkedu render rock --mode radial --size 768 --force -o out/demo.png
+	$(PY) -m inkedu compare rock vase --modes all --force -o out/demo_compare.png
+
+test: sysdeps-gl sysdeps-browser $(STAMP)
+	@$(PY) -m pytest $(PYTEST_ARGS); rc=$$?; \
+	if [ $$rc -eq 5 ]; then echo "make test: pytest collected no tests"; exit 0; fi; exit $$rc
+
+lab: sysdeps-gl $(STAMP)
+	$(VENV)/bin/jupyter lab notebooks/
+
+bench: sysdeps-gl $(STAMP)
+	$(PY) -m pip install -q -e ".[test,bench]"
+	$(PY) bench/curvature.py
+	$(PY) bench/render.py
+	$(PY) bench/look.py
+
+data: $(STAMP)
+	$(PY) data/make_meshes.py
+
+clean:
+	rm -rf out artifacts .pytest_cache

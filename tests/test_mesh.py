@@ -1,0 +1,197 @@
+"""Mesh loading: cleaning, orientation, and every bad input (inkedu.mesh)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import trimesh
+
+import inkedu
+from inkedu.errors import InkeduError, MeshError
+from inkedu.mesh import load_mesh, report
+
+
+def test_seams_are_merged_on_a_real_obj(shared):
+    path = shared / "meshes" / "spot_remesh_23k.obj"
+    assert len(trimesh.load(path).vertices) == 65107  # plain trimesh keeps UV seams
+    mesh = load_mesh(path)
+    assert len(mesh.vertices) == 11533
+    assert len(mesh.faces) == 23062
+    rep = report(mesh)
+    assert rep.watertight and rep.boundary_edges == 0
+    assert rep.merged_vertices == rep.input_vertices - 11533
+    assert mesh.volume > 0
+
+
+def test_prepare_false_keeps_vertices_and_faces_exactly(shared):
+    data = np.load(shared / "oracle" / "spot_tri_5k.npz")
+    mesh = load_mesh((data["positions"], data["faces"]), prepare=False)
+    np.testing.assert_array_equal(mesh.vertices, data["positions"].astype(np.float64))
+    np.testing.assert_array_equal(mesh.faces, data["faces"])
+    assert not report(mesh).prepared
+
+
+def test_inverted_closed_mesh_is_turned_outward():
+    sphere = trimesh.creation.icosphere(subdivisions=3)
+    inside_out = (sphere.vertices, sphere.faces[:, ::-1])
+    assert trimesh.Trimesh(*inside_out, process=False).volume < 0
+    mesh = load_mesh(inside_out)
+    assert mesh.volume > 0
+    assert report(mesh).inverted
+    # outward: face normals point away from the centre
+    assert np.all(np.einsum("ij,ij->i", mesh.face_normals, mesh.triangles_center) > 0)
+
+
+def test_inconsistent_winding_is_made_consistent():
+    sphere = trimesh.creation.icosphere(subdivisions=2)
+    faces = sphere.faces.copy()
+    faces[::7] = faces[::7, ::-1]
+    mesh = load_mesh((sphere.vertices, faces))
+    assert mesh.is_winding_consistent
+    assert mesh.volume > 0
+    assert report(mesh).flipped_faces > 0
+
+
+def test_unreferenced_vertices_are_dropped_and_duplicates_merged(tetra):
+    v, f = tetra
+    v2 = np.vstack([v, v[:1], [[5.0, 5.0, 5.0]]])  # a duplicate of vertex 0 and a stray vertex
+    f2 = f.copy()
+    f2[0, 0] = 4  # use the duplicate in one face
+    mesh = load_mesh((v2, f2))
+    rep = report(mesh)
+    assert len(mesh.vertices) == 4
+    assert rep.merged_vertices == 1 and rep.dropped_unreferenced == 1
+    assert rep.watertight
+
+
+def test_open_and_nonmanifold_and_degenerate_meshes_are_reported_not_refused(tetra):
+    v, f = tetra
+    open_mesh = load_mesh((v, f[:3]))
+    assert report(open_mesh).boundary_edges == 3
+    assert not report(open_mesh).watertight
+    # a fin: a third face on edge (0, 1) makes it non-manifold
+    v3 = np.vstack([v, [[0.5, -1.0, 0.0]]])
+    f3 = np.vstack([f, [[0, 1, 4]]])
+    rep = report(load_mesh((v3, f3)))
+    assert rep.nonmanifold_edges == 1
+    # a zero-area face is kept and counted
+    v4 = np.vstack([v, [[0.5, 0.0, 0.0]]])
+    f4 = np.vstack([f, [[0, 1, 4]]])
+    rep = report(load_mesh((v4, f4), prepare=False))
+    assert rep.degenerate_faces == 1
+    text = str(rep)
+    assert "degenerate faces: 1" in text and "zero area" in text
+
+
+def test_duplicate_faces_are_reported(tetra):
+    v, f = tetra
+    rep = report(load_mesh((v, np.vstack([f, f[:1]])), prepare=False))
+    assert rep.duplicate_faces == 1
+
+
+def test_report_prints_in_plain_words(shared):
+    text = str(report(load_mesh(shared / "meshes" / "spot_remesh_23k.obj")))
+    assert "11,533 vertices" in text and "merged coincident vertices" in text
+
+
+def test_trimesh_input_and_scene_input():
+    box = trimesh.creation.box()
+    assert len(load_mesh(box).faces) == 12
+    scene = trimesh.Scene([trimesh.creation.box(), trimesh.creation.icosphere(1)])
+    assert len(load_mesh(scene).faces) == 12 + 80
+
+
+def test_formats_trimesh_reads(tmp_path):
+    sphere = trimesh.creation.icosphere(subdivisions=2)
+    for ext in ("ply", "stl", "off", "obj", "glb"):
+        p = tmp_path / f"s.{ext}"
+        sphere.export(p)
+        mesh = load_mesh(p)
+        assert len(mesh.faces) == 320, ext
+        assert len(mesh.vertices) == 162, ext  # STL's split corners merged again
+
+
+# ---- bad input: each gives a MeshError that says what is wrong ----------------------
+
+def test_missing_file(tmp_path):
+    with pytest.raises(MeshError, match="not found"):
+        load_mesh(tmp_path / "nope.obj")
+
+
+def test_folder_and_empty_file(tmp_path):
+    with pytest.raises(MeshError, match="folder"):
+        load_mesh(tmp_path)
+    p = tmp_path / "empty.obj"
+    p.write_text("")
+    with pytest.raises(MeshError, match="empty file"):
+        load_mesh(p)
+
+
+def test_unreadable_file(tmp_path):
+    p = tmp_path / "garbage.stl"
+    p.write_bytes(b"\x00\x01 this is not a mesh at all" * 3)
+    with pytest.raises(MeshError, match="could not read|no triangles"):
+        load_mesh(p)
+    q = tmp_path / "notes.xyz123"
+    q.write_text("hello")
+    with pytest.raises(MeshError, match="could not read"):
+        load_mesh(q)
+
+
+def test_text_file_with_mesh_extension(tmp_path):
+    p = tmp_path / "letter.obj"
+    p.write_text("Dear student,\nthis is a letter, not a mesh.\n")
+    with pytest.raises(MeshError, match="no triangles|point cloud|could not read"):
+        load_mesh(p)
+
+
+def test_point_cloud_file(tmp_path):
+    p = tmp_path / "cloud.ply"
+    trimesh.PointCloud(np.random.default_rng(0).random((50, 3))).export(p)
+    with pytest.raises(MeshError, match="point cloud"):
+        load_mesh(p)
+    with pytest.raises(MeshError, match="point cloud|no faces"):
+        load_mesh(trimesh.PointCloud(np.random.default_rng(0).random((5, 3))))
+
+
+def test_empty_arrays():
+    with pytest.raises(MeshError, match="no vertices"):
+        load_mesh((np.zeros((0, 3)), np.zeros((0, 3), int)))
+    with pytest.raises(MeshError, match="no faces"):
+        load_mesh((np.zeros((4, 3)), np.zeros((0, 3), int)))
+
+
+def test_nan_and_inf_coordinates(tetra):
+    v, f = tetra
+    for bad in (np.nan, np.inf, -np.inf):
+        v2 = v.copy()
+        v2[2, 1] = bad
+        with pytest.raises(MeshError, match="NaN or infinite coordinates.*index 2"):
+            load_mesh((v2, f))
+
+
+def test_bad_shapes_and_indices(tetra):
+    v, f = tetra
+    with pytest.raises(MeshError, match=r"shape \(n, 3\)"):
+        load_mesh((v[:, :2], f))
+    with pytest.raises(MeshError, match=r"\(m, 3\)"):
+        load_mesh((v, np.array([[0, 1, 2, 3]])))
+    with pytest.raises(MeshError, match="indices must lie"):
+        load_mesh((v, f + 1))
+    with pytest.raises(MeshError, match="whole-number"):
+        load_mesh((v, f + 0.5))
+    with pytest.raises(MeshError, match="cannot make a mesh"):
+        load_mesh(42)
+
+
+def test_no_faces_left_after_cleaning():
+    # every face collapses onto one point once coincident vertices merge
+    v = np.zeros((6, 3))
+    f = np.array([[0, 1, 2], [3, 4, 5]])
+    with pytest.raises(MeshError, match="no faces are left"):
+        load_mesh((v, f))
+
+
+def test_errors_are_one_family():
+    assert issubclass(MeshError, InkeduError) and issubclass(MeshError, ValueError)
+    assert inkedu.MeshError is MeshError
