@@ -1,0 +1,43 @@
+"""The package as a user meets it: cheap import, lazy public names, errors, docs."""
+
+from __future__ import annotations
+
+import doctest
+import importlib
+import subprocess
+import sys
+
+import pytest
+
+import inkedu
+
+
+def test_import_is_cheap_and_does_not_bind_opengl():
+    code = ("import sys, inkedu; "
+            "print(sorted(m for m in ('OpenGL', 'pyrender', 'matplotlib', 'ipywidgets') if m in sys.modules))")
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.strip() == "[]"
+
+
+def test_lazy_public_names_resolve():
+    for name in inkedu._LAZY:
+        assert getattr(inkedu, name) is not None, name
+    assert inkedu.load_mesh is importlib.import_module("inkedu.mesh").load_mesh
+    with pytest.raises(AttributeError):
+        inkedu.no_such_thing  # noqa: B018
+
+
+def test_error_family():
+    for cls in (inkedu.MeshError, inkedu.BackendError, inkedu.ParameterError):
+        assert issubclass(cls, inkedu.InkeduError)
+    assert issubclass(inkedu.MeshError, ValueError)
+    assert issubclass(inkedu.ParameterError, ValueError)
+    assert issubclass(inkedu.BackendError, RuntimeError)
+
+
+@pytest.mark.parametrize("module", ["inkedu.mesh", "inkedu.data", "inkedu.shapes"])
+def test_docstring_examples_run(module):
+    mod = importlib.import_module(module)
+    result = doctest.testmod(mod, optionflags=doctest.NORMALIZE_WHITESPACE)
+    assert result.attempted > 0 and result.failed == 0
