@@ -1,0 +1,602 @@
+"""The ``inkedu`` command line: stills, comparison figures, turntables, benchmark.
+
+::
+
+    inkedu render MESH --mode radial --size 1024 --azimuth 30 --elevation 20 -o out.png
+    inkedu compare MESH [MESH ...] --modes radial,mean,max -o fig.pdf
+    inkedu breakdown MESH --mode radial -o passes.png
+    inkedu ramps MESH --mode mean -o ramps.png
+    inkedu turntable MESH --mode mean --frames 72 -o spin.gif      (or .mp4)
+    inkedu bench [--meshes torus,rock_150k] [--modes radial,mean]
+    inkedu demo [-o out/demo_compare.png]
+
+``MESH`` is a mesh file (anything trimesh reads: OBJ, PLY, STL, OFF, GLB...)
+or the name of a bundled mesh (``inkedu.data.names()``); an existing file
+wins over a bundled name.  Every command has ``--help``.
+
+Conventions:
+
+* on success the path of the file written is printed on stdout (one line),
+  so ``open "$(inkedu render torus -o t.png)"`` works;
+* an existing output file is kept unless ``--force`` is given; missing
+  output folders are created;
+* errors print one line, ``inkedu: error: ...``, on stderr, and exit with
+  status 2 for bad usage (unknown mode, bad option value, unsupported
+  suffix) or 1 for a failure at run time (unreadable mesh, no OpenGL,
+  existing or unwritable output);  ``--debug`` shows the full traceback;
+* long work (turntables, many panels, meshes above 100K faces) shows a
+  progress bar on stderr; ``--quiet`` hides it.
+
+Examples
+--------
+>>> from inkedu.cli import main
+>>> main(["render", "torus", "--mode", "mean", "-o", "torus.png"])  # doctest: +SKIP
+torus.png
+0
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+from pathlib import Path
+
+from .errors import InkeduError, ParameterError
+
+__all__ = ["main", "build_parser", "MODES"]
+
+#: The renderer's modes (the contract's names, so ``--help`` needs no GL import).
+MODES = ("toon", "contour", "radial", "mean", "gaussian", "max", "min")
+
+#: Default output of ``inkedu demo`` (used by ``make demo``).
+DEMO_OUTPUT = Path("out") / "demo_compare.png"
+DEMO_MESH = "vase"
+
+EXIT_OK, EXIT_RUNTIME, EXIT_USAGE, EXIT_INTERRUPTED = 0, 1, 2, 130
+
+
+class CLIError(InkeduError):
+    """A run-time failure the CLI reports in one line (exit status 1)."""
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse, but errors are one line: ``inkedu: error: ...`` and exit 2."""
+
+    def error(self, message):  # noqa: D401 - argparse API
+        hint = f" (see '{self.prog} --help')"
+        self.exit(EXIT_USAGE, f"inkedu: error: {_one_line(message)}{hint}\n")
+
+
+def _one_line(text) -> str:
+    return " ".join(str(text).split())
+
+
+# --------------------------------------------------------------------------
+# argument types
+# --------------------------------------------------------------------------
+def _size(text: str):
+    t = text.lower().replace("×", "x")
+    try:
+        if "x" in t:
+            w, h = (int(s) for s in t.split("x", 1))
+        else:
+            w = h = int(t)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"size must be N or WxH pixels, got {text!r}") from None
+    if not (1 <= w <= 8192 and 1 <= h <= 8192):
+        raise argparse.ArgumentTypeError(f"size must be between 1 and 8192 pixels, got {text!r}")
+    return w if w == h else (w, h)
+
+
+def _int_in(lo, hi, what):
+    def parse(text):
+        try:
+            v = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{what} must be a whole number, got {text!r}") from None
+        if not lo <= v <= hi:
+            raise argparse.ArgumentTypeError(f"{what} must be between {lo} and {hi}, got {v}")
+        return v
+
+    return parse
+
+
+def _float(what, positive=False):
+    def parse(text):
+        try:
+            v = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{what} must be a number, got {text!r}") from None
+        if v != v or v in (float("inf"), float("-inf")):
+            raise argparse.ArgumentTypeError(f"{what} must be finite, got {text!r}")
+        if positive and v <= 0:
+            raise argparse.ArgumentTypeError(f"{what} must be positive, got {text!r}")
+        return v
+
+    return parse
+
+
+def _fraction(what):
+    def parse(text):
+        v = _float(what)(text)
+        if not 0.0 <= v <= 1.0:
+            raise argparse.ArgumentTypeError(f"{what} must lie in [0, 1], got {text!r}")
+        return v
+
+    return parse
+
+
+def _mode(text: str) -> str:
+    t = text.strip().lower()
+    if t not in MODES:
+        raise argparse.ArgumentTypeError(f"unknown mode {text!r}; choose from {', '.join(MODES)}")
+    return t
+
+
+def _mode_list(text: str) -> list[str]:
+    items = [s.strip().lower() for s in text.split(",") if s.strip()]
+    if not items:
+        raise argparse.ArgumentTypeError("give at least one mode, e.g. radial,mean,max")
+    if items == ["all"]:
+        return list(MODES)
+    bad = [s for s in items if s not in MODES]
+    if bad:
+        raise argparse.ArgumentTypeError(
+            f"unknown mode {bad[0]!r}; choose from {', '.join(MODES)} (or 'all')")
+    return items
+
+
+def _name_list(text: str) -> list[str]:
+    items = [s.strip() for s in text.split(",") if s.strip()]
+    if not items:
+        raise argparse.ArgumentTypeError("give at least one mesh")
+    return items
+
+
+def _view(text: str):
+    parts = [p for p in text.replace(";", ",").split(",") if p.strip()]
+    try:
+        vals = [float(p) for p in parts]
+    except ValueError:
+        vals = []
+    if len(vals) not in (2, 3) or any(v != v for v in vals) or (len(vals) == 3 and vals[2] <= 0):
+        raise argparse.ArgumentTypeError(
+            f"a view is AZIMUTH,ELEVATION[,DISTANCE] in degrees, e.g. 30,20; got {text!r}")
+    return tuple(vals)
+
+
+def _style_value(text: str):
+    low = text.strip().lower()
+    if low in ("true", "yes", "on"):
+        return True
+    if low in ("false", "no", "off"):
+        return False
+    if low in ("none", "null"):
+        return None
+    for cast in (int, float):
+        try:
+            return cast(text)
+        except ValueError:
+            pass
+    if "," in text:
+        try:
+            return tuple(float(p) for p in text.split(","))
+        except ValueError:
+            pass
+    return text
+
+
+def _style_item(text: str):
+    key, sep, value = text.partition("=")
+    key = key.strip().replace("-", "_")
+    if not sep or not key.isidentifier():
+        raise argparse.ArgumentTypeError(f"a style setting is KEY=VALUE, e.g. gain=2.5; got {text!r}")
+    return key, _style_value(value)
+
+
+# --------------------------------------------------------------------------
+# the parser
+# --------------------------------------------------------------------------
+_EPILOG = ("MESH is a mesh file (OBJ, PLY, STL, OFF, GLB, ...) or a bundled mesh name "
+           "(sphere, torus, ellipsoid, vase, rock, mountain, rock_150k). "
+           "Exit status: 0 ok, 1 run-time error, 2 usage error.")
+
+
+def _common(p, *, sub: bool):
+    d = argparse.SUPPRESS if sub else False
+    p.add_argument("--debug", action="store_true", default=d,
+                   help="show the full traceback when something fails")
+    p.add_argument("-q", "--quiet", action="store_true", default=d, help="no progress bars")
+
+
+def _output(p, default=None, what="output file"):
+    p.add_argument("-o", "--output", type=Path, default=default, required=default is None,
+                   metavar="PATH", help=what)
+    p.add_argument("-f", "--force", action="store_true", help="overwrite an existing output file")
+
+
+def _look(p, *, modes_default="radial", single_mode=True, size_default=512):
+    if single_mode:
+        p.add_argument("-m", "--mode", type=_mode, default=modes_default, metavar="MODE",
+                       help=f"one of {', '.join(MODES)} (default: {modes_default})")
+    p.add_argument("-s", "--size", type=_size, default=size_default, metavar="N|WxH",
+                   help=f"image (panel) size in pixels (default: {size_default})")
+    g = p.add_argument_group("ink ramp (default: the renderer's ramp for the mode)")
+    g.add_argument("--filter", choices=("linear", "nearest"), default=None,
+                   help="texture filter: linear = soft strokes (GL_LINEAR), nearest = hard bands")
+    g.add_argument("--stroke-width", type=_fraction("--stroke-width"), default=None, metavar="W",
+                   help="width of the black band of the ramp, in [0, 1]")
+    g.add_argument("--softness", type=_fraction("--softness"), default=None, metavar="S",
+                   help="width of the ink-to-paper transition, in [0, 1]")
+    g.add_argument("--ramp-image", type=Path, default=None, metavar="PATH",
+                   help="use a greyscale image as the ink ramp texture")
+    q = p.add_argument_group("quality and style")
+    q.add_argument("--supersample", type=_int_in(1, 8, "--supersample"), default=1, metavar="K",
+                   help="render K times larger and average down (default: 1)")
+    q.add_argument("--no-antialias", dest="antialias", action="store_false",
+                   help="turn multisampling off")
+    q.add_argument("--style", type=_style_item, action="append", default=[], metavar="KEY=VALUE",
+                   help="a style keyword of InkRenderer.render (repeatable), e.g. --style gain=2")
+
+
+def _orbit_args(p, *, azimuth=True):
+    if azimuth:
+        p.add_argument("--azimuth", type=_float("--azimuth"), default=30.0, metavar="DEG",
+                       help="camera azimuth about the vertical axis, degrees (default: 30)")
+    p.add_argument("--elevation", type=_float("--elevation"), default=20.0, metavar="DEG",
+                   help="camera elevation, degrees (default: 20)")
+    p.add_argument("--distance", type=_float("--distance", positive=True), default=None,
+                   metavar="D", help="camera distance (default: frame the whole mesh)")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The ``inkedu`` argument parser (subcommands render, compare, ...)."""
+    from . import __version__
+
+    parser = _Parser(
+        prog="inkedu",
+        description="Ink-wash (shuimo) rendering of 3D meshes by two-pass 2D texture mapping.",
+        epilog=_EPILOG,
+    )
+    parser.add_argument("--version", action="version", version=f"inkedu {__version__}")
+    _common(parser, sub=False)
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+
+    p = sub.add_parser("render", help="render one still image", epilog=_EPILOG,
+                       description="Render one antialiased still of MESH in one mode.")
+    p.add_argument("mesh", metavar="MESH", help="mesh file or bundled mesh name")
+    _look(p, size_default=1024)
+    _orbit_args(p)
+    p.add_argument("--passes", choices=("both", "pass1", "pass2"), default=None,
+                   help="draw only pass 1 (silhouettes), only pass 2 (features), or both")
+    _output(p, what="image file: .png, .jpg, .tif, .bmp or .webp")
+    _common(p, sub=True)
+
+    p = sub.add_parser("compare", help="a figure of meshes x modes, side by side", epilog=_EPILOG,
+                       description="A paper-style comparison figure: rows = meshes (or views), "
+                                   "columns = modes, captioned with mode, filter and frame time.")
+    p.add_argument("mesh", metavar="MESH", nargs="+", help="mesh files or bundled names")
+    p.add_argument("--modes", type=_mode_list, default=["radial", "mean", "gaussian", "max", "min"],
+                   metavar="M1,M2,...", help="columns, comma separated, or 'all' "
+                                             "(default: radial,mean,gaussian,max,min)")
+    _look(p, single_mode=False, size_default=384)
+    p.add_argument("--view", type=_view, action="append", default=None, metavar="AZ,EL[,D]",
+                   help="a camera view, repeatable: one row per view (default: 30,20)")
+    p.add_argument("--title", default=None, help="a title line above the grid")
+    p.add_argument("--dpi", type=_float("--dpi", positive=True), default=None,
+                   help="dots per inch (default: 100, one image pixel per figure pixel)")
+    _output(p, what="figure file: .png, .pdf or .svg")
+    _common(p, sub=True)
+
+    p = sub.add_parser("breakdown", help="pass 1, pass 2 and the combined image", epilog=_EPILOG,
+                       description="Show the two passes of one mode and their product.")
+    p.add_argument("mesh", metavar="MESH", help="mesh file or bundled mesh name")
+    _look(p, size_default=384)
+    _orbit_args(p)
+    p.add_argument("--dpi", type=_float("--dpi", positive=True), default=None, help="dots per inch")
+    _output(p, what="figure file: .png, .pdf or .svg")
+    _common(p, sub=True)
+
+    p = sub.add_parser("ramps", help="a gallery of ink ramps and the images they give",
+                       epilog=_EPILOG, description="Ink ramps (textures) beside the images they give.")
+    p.add_argument("mesh", metavar="MESH", nargs="?", default="vase",
+                   help="mesh file or bundled mesh name (default: vase)")
+    p.add_argument("-m", "--mode", type=_mode, default="mean", metavar="MODE",
+                   help="mode every ramp is rendered with (default: mean)")
+    p.add_argument("-s", "--size", type=_size, default=256, metavar="N|WxH", help="panel size")
+    _orbit_args(p)
+    p.add_argument("--supersample", type=_int_in(1, 8, "--supersample"), default=1, metavar="K")
+    p.add_argument("--no-antialias", dest="antialias", action="store_false")
+    p.add_argument("--dpi", type=_float("--dpi", positive=True), default=None, help="dots per inch")
+    _output(p, what="figure file: .png, .pdf or .svg")
+    _common(p, sub=True)
+
+    p = sub.add_parser("turntable", help="an animation of a full turn (GIF or MP4)", epilog=_EPILOG,
+                       description="Orbit the camera once around MESH and write an animation. "
+                                   "MP4 needs the imageio-ffmpeg package.")
+    p.add_argument("mesh", metavar="MESH", help="mesh file or bundled mesh name")
+    _look(p, modes_default="mean", size_default=512)
+    p.add_argument("--frames", type=_int_in(1, 10000, "--frames"), default=72, metavar="N",
+                   help="frames for one full turn (default: 72)")
+    p.add_argument("--fps", type=_float("--fps", positive=True), default=24.0,
+                   help="frames per second (default: 24)")
+    _orbit_args(p, azimuth=False)
+    p.add_argument("--start-azimuth", type=_float("--start-azimuth"), default=0.0, metavar="DEG",
+                   help="azimuth of the first frame (default: 0)")
+    _output(p, what="animation file: .gif or .mp4")
+    _common(p, sub=True)
+
+    p = sub.add_parser("bench", help="print the renderer's frames-per-second table", epilog=_EPILOG,
+                       description="Time the renderer on this machine for meshes x modes "
+                                   "(camera orbiting, read-back included).")
+    p.add_argument("--meshes", type=_name_list, default=None, metavar="A,B,...",
+                   help="mesh files or bundled names (default: torus,rock,rock_150k)")
+    p.add_argument("--modes", type=_mode_list, default=None, metavar="M1,M2,...",
+                   help="modes, comma separated, or 'all' (default: all)")
+    p.add_argument("-s", "--size", type=_size, default=512, metavar="N|WxH", help="viewport size")
+    p.add_argument("--frames", type=_int_in(1, 100000, "--frames"), default=30, metavar="N",
+                   help="timed frames per row (default: 30)")
+    p.add_argument("--json", action="store_true", help="print the rows as JSON instead of a table")
+    _common(p, sub=True)
+
+    p = sub.add_parser("demo", help="the main demo: a bundled mesh in every mode", epilog=_EPILOG,
+                       description=f"Render a bundled mesh ({DEMO_MESH}) in every mode into one "
+                                   f"comparison figure (default {DEMO_OUTPUT}) and print its path.")
+    p.add_argument("--mesh", default=DEMO_MESH, help=f"mesh file or bundled name (default: {DEMO_MESH})")
+    p.add_argument("-s", "--size", type=_size, default=320, metavar="N|WxH", help="panel size")
+    _output(p, default=DEMO_OUTPUT, what=f"figure file (default: {DEMO_OUTPUT})")
+    _common(p, sub=True)
+    return parser
+
+
+# --------------------------------------------------------------------------
+# helpers
+# --------------------------------------------------------------------------
+def _check_output(path: Path, suffixes, force: bool, what: str) -> Path:
+    """Refuse a bad suffix, an existing file (without --force) or an unwritable folder.
+
+    Has no side effect; :func:`_prepare_output` creates missing folders.
+    """
+    path = Path(path).expanduser()
+    suffix = path.suffix.lower()
+    if suffix not in suffixes:
+        raise ParameterError(
+            f"cannot write {what} as {suffix or 'a file without suffix'} ({path}); "
+            f"use {', '.join(sorted(set(suffixes)))}")
+    if path.is_dir():
+        raise CLIError(f"{path} is a folder; give a file name such as {path / ('out' + suffix)}")
+    if path.exists() and not force:
+        raise CLIError(f"{path} exists; use --force to overwrite it")
+    if path.exists() and not os.access(path, os.W_OK):
+        raise CLIError(f"cannot overwrite {path}: permission denied")
+    parent = path.parent if str(path.parent) else Path(".")
+    probe = parent
+    while not probe.exists():
+        if probe.parent == probe:
+            break
+        probe = probe.parent
+    if probe.exists() and not probe.is_dir():
+        raise CLIError(f"cannot write {path}: {probe} is a file, not a folder")
+    if not os.access(probe, os.W_OK | os.X_OK):
+        raise CLIError(f"cannot write {path}: the folder {probe} is not writable")
+    return path
+
+
+def _prepare_output(path: Path) -> None:
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise CLIError(f"cannot create the folder {path.parent}: {exc.strerror or exc}") from None
+
+
+def _ramp(args):
+    """The ramp= of the renderer: only from --ramp-image (other ramp options are style keys)."""
+    ramp_image = getattr(args, "ramp_image", None)
+    if ramp_image is None:
+        return None
+    from .ramp import InkRamp
+
+    if getattr(args, "stroke_width", None) is not None or getattr(args, "softness", None) is not None:
+        raise ParameterError("--ramp-image cannot be combined with --stroke-width or --softness")
+    if not Path(ramp_image).is_file():
+        raise CLIError(f"ramp image not found: {ramp_image}")
+    return InkRamp.from_image(ramp_image, filter=getattr(args, "filter", None) or "linear")
+
+
+def _style(args) -> dict:
+    """Style keywords of InkRenderer.render from the options (--style last, it wins)."""
+    style = {}
+    for opt in ("filter", "stroke_width", "softness", "passes"):
+        value = getattr(args, opt, None)
+        if value is not None:
+            style[opt] = value
+    style.update(dict(getattr(args, "style", None) or []))
+    return style
+
+
+def _progress(args):
+    return False if args.quiet else None
+
+
+def _done(path: Path) -> int:
+    print(os.fspath(path))
+    return EXIT_OK
+
+
+# --------------------------------------------------------------------------
+# commands
+# --------------------------------------------------------------------------
+def _cmd_render(args) -> int:
+    from . import figures
+
+    out = _check_output(args.output, figures.IMAGE_FORMATS, args.force, "an image")
+    ramp = _ramp(args)
+    mesh, _ = figures.resolve_mesh(args.mesh)
+    img, _ms = figures.still(mesh, args.mode, (args.azimuth, args.elevation, args.distance)
+                             if args.distance else (args.azimuth, args.elevation),
+                             size=args.size, ramp=ramp, supersample=args.supersample,
+                             antialias=args.antialias, warmup=False, **_style(args))
+    _prepare_output(out)
+    figures.save_image(img, out)
+    return _done(out)
+
+
+def _save_figure(fig, out, dpi):
+    from . import figures
+
+    _prepare_output(out)
+    figures.save(fig, out, dpi=dpi)
+    return _done(out)
+
+
+def _cmd_compare(args) -> int:
+    from . import figures
+
+    out = _check_output(args.output, figures.FIGURE_FORMATS, args.force, "a figure")
+    ramp = _ramp(args)
+    fig = figures.compare(args.mesh, modes=args.modes, views=args.view, ramp=ramp, size=args.size,
+                          supersample=args.supersample, antialias=args.antialias, title=args.title,
+                          progress=_progress(args), **_style(args))
+    return _save_figure(fig, out, args.dpi)
+
+
+def _cmd_breakdown(args) -> int:
+    from . import figures
+
+    out = _check_output(args.output, figures.FIGURE_FORMATS, args.force, "a figure")
+    if args.mode in ("toon", "contour"):
+        raise ParameterError(f"mode {args.mode} has a single pass; use radial, mean, gaussian, max or min")
+    ramp = _ramp(args)
+    view = (args.azimuth, args.elevation) + ((args.distance,) if args.distance else ())
+    fig = figures.breakdown(args.mesh, args.mode, view, ramp, args.size, supersample=args.supersample,
+                            antialias=args.antialias, **_style(args))
+    return _save_figure(fig, out, args.dpi)
+
+
+def _cmd_ramps(args) -> int:
+    from . import figures
+
+    out = _check_output(args.output, figures.FIGURE_FORMATS, args.force, "a figure")
+    view = (args.azimuth, args.elevation) + ((args.distance,) if args.distance else ())
+    fig = figures.ramp_gallery(args.mesh, None, args.mode, view, args.size,
+                               supersample=args.supersample, antialias=args.antialias,
+                               progress=_progress(args))
+    return _save_figure(fig, out, args.dpi)
+
+
+def _cmd_turntable(args) -> int:
+    from . import figures
+
+    out = _check_output(args.output, figures.ANIMATION_FORMATS, args.force, "an animation")
+    figures._animation_format(out)  # mp4 without imageio-ffmpeg: say so before rendering
+    ramp = _ramp(args)
+    mesh, _ = figures.resolve_mesh(args.mesh)
+    frames = figures.turntable_frames(mesh, args.mode, args.frames, size=args.size,
+                                      elevation=args.elevation, start_azimuth=args.start_azimuth,
+                                      distance=args.distance, ramp=ramp, supersample=args.supersample,
+                                      antialias=args.antialias, progress=not args.quiet,
+                                      **_style(args))
+    _prepare_output(out)
+    tmp = out.with_name(f".{out.stem}.partial{out.suffix}")
+    try:
+        figures.write_animation(tmp, frames, args.fps)
+        os.replace(tmp, out)
+    finally:
+        frames.close()
+        if tmp.exists():
+            tmp.unlink()
+    return _done(out)
+
+
+def _cmd_bench(args) -> int:
+    from . import benchmark
+
+    meshes = args.meshes or list(benchmark.DEFAULT_MESHES)
+    rows = benchmark.fps_table(meshes=meshes, modes=args.modes, size=args.size, frames=args.frames,
+                               progress=not args.quiet)
+    if args.json:
+        print(json.dumps(rows, indent=2))
+    else:
+        benchmark.print_table(rows)
+    return EXIT_OK
+
+
+def _cmd_demo(args) -> int:
+    from . import figures
+
+    out = _check_output(args.output, figures.FIGURE_FORMATS, args.force, "a figure")
+    fig = figures.compare(args.mesh, modes=list(MODES), size=args.size,
+                          title=f"inkedu · {Path(str(args.mesh)).stem} in every mode",
+                          progress=_progress(args))
+    return _save_figure(fig, out, None)
+
+
+_COMMANDS = {
+    "render": _cmd_render, "compare": _cmd_compare, "breakdown": _cmd_breakdown,
+    "ramps": _cmd_ramps, "turntable": _cmd_turntable, "bench": _cmd_bench, "demo": _cmd_demo,
+}
+
+
+def _error(message, code) -> int:
+    print(f"inkedu: error: {_one_line(message)}", file=sys.stderr)
+    return code
+
+
+def main(argv=None) -> int:
+    """Run the ``inkedu`` command line.
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        Arguments without the program name; default ``sys.argv[1:]``.
+
+    Returns
+    -------
+    int
+        Exit status: 0 success, 1 run-time error, 2 usage error, 130
+        interrupted. Errors are printed as one line on stderr.
+    """
+    parser = build_parser()
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as exc:  # --help, --version, usage errors
+        return exc.code if isinstance(exc.code, int) else EXIT_USAGE
+    if not args.command:
+        return _error("choose a command: " + ", ".join(_COMMANDS) + " (see 'inkedu --help')", EXIT_USAGE)
+    debug = bool(getattr(args, "debug", False))
+    try:
+        return _COMMANDS[args.command](args)
+    except KeyboardInterrupt:
+        if debug:
+            raise
+        print("inkedu: interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
+    except ParameterError as exc:
+        if debug:
+            raise
+        return _error(exc, EXIT_USAGE)
+    except InkeduError as exc:
+        if debug:
+            raise
+        return _error(exc, EXIT_RUNTIME)
+    except OSError as exc:
+        if debug:
+            raise
+        what = exc.strerror or str(exc)
+        where = f": {exc.filename}" if getattr(exc, "filename", None) else ""
+        return _error(f"{what}{where}", EXIT_RUNTIME)
+    except MemoryError:
+        if debug:
+            raise
+        return _error("out of memory; try a smaller --size or fewer frames", EXIT_RUNTIME)
+    except Exception as exc:  # noqa: BLE001 - the promise: no traceback without --debug
+        if debug:
+            raise
+        return _error(f"internal error ({type(exc).__name__}: {exc}); rerun with --debug "
+                      "for the traceback and report it", EXIT_RUNTIME)
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())
