@@ -287,6 +287,106 @@ def _describe(mesh: trimesh.Trimesh, **known) -> dict:
     return info
 
 
+def orient_faces(vertices: np.ndarray, faces: np.ndarray) -> tuple[np.ndarray, int, bool]:
+    """Make the winding consistent across every edge, and outward on closed parts.
+
+    A vectorised replacement of a face-by-face flood fill: faces are joined
+    across manifold edges, a breadth-first spanning forest is grown with
+    :func:`scipy.sparse.csgraph.breadth_first_order`, and each face's flip
+    parity (the XOR of "neighbour disagrees" along its tree path) is found by
+    pointer jumping in ``O(log depth)`` array passes.  Within each connected
+    part the orientation held by most of the area wins; a closed part with
+    negative signed volume is then turned inside out.  Open parts keep the
+    majority orientation of the input (for a height field or a scan, the
+    author's winding is the best guess of "outside").
+
+    Parameters
+    ----------
+    vertices : (n, 3) float
+    faces : (m, 3) int
+
+    Returns
+    -------
+    faces : (m, 3) int64
+        Re-wound faces (same vertices, same face order).
+    flipped : int
+        Faces re-wound to agree with their neighbours.
+    inverted : bool
+        True when a closed part was turned inside out.
+    """
+    from scipy import sparse
+    from scipy.sparse import csgraph
+
+    faces = np.array(faces, dtype=np.int64, copy=True)
+    m, n = len(faces), len(vertices)
+    he = faces[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2)
+    he_face = np.repeat(np.arange(m), 3)
+    key = np.minimum(he[:, 0], he[:, 1]) * n + np.maximum(he[:, 0], he[:, 1])
+    order = np.argsort(key, kind="stable")
+    key_s = key[order]
+    starts = np.flatnonzero(np.r_[True, key_s[1:] != key_s[:-1]])
+    counts = np.diff(np.r_[starts, len(key_s)])
+    pair = starts[counts == 2]  # manifold interior edges: exactly two half-edges
+    ha, hb = order[pair], order[pair + 1]
+    fa, fb = he_face[ha], he_face[hb]
+    keep = fa != fb
+    ha, hb, fa, fb = ha[keep], hb[keep], fa[keep], fb[keep]
+    # neighbours agree when they walk the shared edge in opposite directions
+    disagree = (he[ha, 0] == he[hb, 0]).astype(np.int8)
+    # one link per face pair (two faces may share two edges in tiny meshes)
+    pk = np.minimum(fa, fb) * m + np.maximum(fa, fb)
+    _, first = np.unique(pk, return_index=True)
+    fa, fb, disagree = fa[first], fb[first], disagree[first]
+
+    graph = sparse.coo_matrix((np.ones(len(fa)), (fa, fb)), shape=(m, m)).tocsr()
+    n_parts, labels = csgraph.connected_components(graph, directed=False)
+    # a virtual root (index m) joined to one face of every part: one BFS covers all
+    roots = np.unique(labels, return_index=True)[1]
+    rows = np.r_[fa, np.full(len(roots), m)]
+    cols = np.r_[fb, roots]
+    big = sparse.coo_matrix((np.ones(len(rows)), (rows, cols)), shape=(m + 1, m + 1)).tocsr()
+    _, pred = csgraph.breadth_first_order(big, m, directed=False, return_predecessors=True)
+    pred = pred[:m].astype(np.int64)
+    # relation of each face to its tree parent (virtual-root links relate as 0)
+    rel_lookup = sparse.coo_matrix((disagree.astype(np.float64) + 1.0, (fa, fb)), shape=(m, m)).tocsr()
+    rel_lookup = rel_lookup + rel_lookup.T
+    parity = np.zeros(m + 1, dtype=np.int8)
+    child = np.flatnonzero(pred < m)
+    if len(child):
+        parity[child] = (np.asarray(rel_lookup[pred[child], child]).ravel() - 1).astype(np.int8)
+    up = np.r_[np.where(pred < m, pred, m), m]
+    while True:  # pointer jumping: parity becomes the XOR along the path to the root
+        parity ^= parity[up]
+        nxt = up[up]
+        if np.array_equal(nxt, up):
+            break
+        up = nxt
+    parity = parity[:m]
+    area = np.linalg.norm(np.cross(vertices[faces[:, 1]] - vertices[faces[:, 0]],
+                                   vertices[faces[:, 2]] - vertices[faces[:, 0]]), axis=1)
+    area = area + 1e-300  # zero-area faces still vote
+    flipped_area = np.bincount(labels, weights=area * parity, minlength=n_parts)
+    total_area = np.bincount(labels, weights=area, minlength=n_parts)
+    base = (flipped_area > 0.5 * total_area).astype(np.int8)  # majority orientation per part
+    flip = parity ^ base[labels]
+    flipped = int(flip.sum())
+    faces[flip == 1] = faces[flip == 1][:, ::-1]
+
+    # closed parts (no boundary edge) must have positive signed volume
+    boundary_faces = he_face[order[starts[counts == 1]]]
+    open_part = np.zeros(n_parts, bool)
+    open_part[labels[boundary_faces]] = True
+    v0, v1, v2 = vertices[faces[:, 0]], vertices[faces[:, 1]], vertices[faces[:, 2]]
+    centre = vertices.mean(axis=0)
+    vol = np.einsum("ij,ij->i", v0 - centre, np.cross(v1 - centre, v2 - centre))
+    part_vol = np.bincount(labels, weights=vol, minlength=n_parts)
+    invert_part = (~open_part) & (part_vol < 0)
+    if invert_part.any():
+        sel = invert_part[labels]
+        faces[sel] = faces[sel][:, ::-1]
+    return faces, flipped, bool(invert_part.any())
+
+
 def _prepare(mesh: trimesh.Trimesh) -> tuple[trimesh.Trimesh, dict]:
     n_in = len(mesh.vertices)
     # Merge by position alone: seams in UVs or normals must not split vertices.
@@ -311,24 +411,8 @@ def _prepare(mesh: trimesh.Trimesh) -> tuple[trimesh.Trimesh, dict]:
         work.remove_unreferenced_vertices()
         dropped += n_before - len(work.vertices)
 
-    # Consistent winding: trimesh flips faces to agree with their neighbours.
-    before = np.asarray(work.faces).copy()
-    trimesh.repair.fix_winding(work)
-    flipped = int(np.any(np.asarray(work.faces) != before, axis=1).sum())
-    inverted = False
-    boundary, nonmanifold = _edge_stats(np.asarray(work.faces))
-    if boundary == 0 and nonmanifold == 0:
-        # closed: outward means positive signed volume (per connected body)
-        if work.volume < 0:
-            work.invert()
-            inverted = True
-    else:
-        # open mesh: make the normals face away from the centroid on average,
-        # which is the right choice for height fields and most scans
-        centred = work.triangles_center - work.centroid
-        if np.einsum("ij,ij->", centred, work.face_normals) < 0:
-            work.invert()
-            inverted = True
+    faces, flipped, inverted = orient_faces(np.asarray(work.vertices), np.asarray(work.faces))
+    work = trimesh.Trimesh(vertices=work.vertices, faces=faces, process=False)
     out = trimesh.Trimesh(vertices=work.vertices, faces=work.faces, process=False)
     return out, dict(merged_vertices=merged, dropped_unreferenced=dropped, flipped_faces=flipped,
                      inverted=inverted, collapsed_faces=int(collapsed.sum()))

@@ -195,3 +195,40 @@ def test_no_faces_left_after_cleaning():
 def test_errors_are_one_family():
     assert issubclass(MeshError, InkeduError) and issubclass(MeshError, ValueError)
     assert inkedu.MeshError is MeshError
+
+
+def test_triangle_soup_with_random_winding_is_welded_and_oriented():
+    rock = inkedu.data.load("rock")
+    faces = rock.faces.copy()
+    flip = np.random.default_rng(0).random(len(faces)) < 0.3
+    faces[flip] = faces[flip][:, ::-1]
+    soup_v = rock.vertices[faces].reshape(-1, 3)  # three separate corners per face, like STL
+    soup_f = np.arange(len(soup_v)).reshape(-1, 3)
+    mesh = load_mesh((soup_v, soup_f))
+    rep = report(mesh)
+    assert len(mesh.vertices) == len(rock.vertices)
+    assert rep.flipped_faces == int(flip.sum())
+    assert mesh.is_winding_consistent and rep.watertight
+    assert mesh.volume == pytest.approx(rock.volume)
+
+
+def test_each_closed_part_is_made_outward_on_its_own():
+    a = trimesh.creation.icosphere(subdivisions=2)
+    b = trimesh.creation.icosphere(subdivisions=2)
+    b.apply_translation([5, 0, 0])
+    v = np.vstack([a.vertices, b.vertices])
+    f = np.vstack([a.faces, b.faces[:, ::-1] + len(a.vertices)])  # second ball inside out
+    mesh = load_mesh((v, f))
+    rep = report(mesh)
+    assert rep.inverted and rep.bodies == 2
+    centres = mesh.triangles_center - np.where(mesh.triangles_center[:, :1] > 2.5, [5, 0, 0], [0, 0, 0])
+    assert np.all(np.einsum("ij,ij->i", mesh.face_normals, centres) > 0)
+
+
+def test_open_surface_keeps_the_majority_winding():
+    mountain = inkedu.data.load("mountain")
+    faces = mountain.faces.copy()
+    faces[:100] = faces[:100, ::-1]  # a few faces wound the wrong way
+    mesh = load_mesh((mountain.vertices, faces))
+    assert report(mesh).flipped_faces == 100
+    np.testing.assert_array_equal(mesh.faces, mountain.faces)
