@@ -1,0 +1,145 @@
+"""Frame-time benchmark of the ink renderer against a plain pyrender render.
+
+For each mesh and image size, the camera orbits the mesh; at every camera
+position every ink mode is rendered once and so is the same mesh through
+pyrender's default shader (same context, size and antialiasing, colour
+readback only). Modes are interleaved frame by frame, so a load spike from
+other processes hits all of them alike; the table reports the median over
+the orbit (after warm-up) of the wall time of one ``render`` call including
+the colour readback, the fps, and the ratio to the plain render.
+
+Meshes: ``../shared/meshes/koala_100k.obj`` (100K triangles) and the bundled
+generated ``rock_150k`` (150K). Run::
+
+    python bench/render.py                  # 512² and 1024², AA off, 30 frames
+    python bench/render.py --sizes 512 --frames 15 --aa
+    python bench/render.py --json out.json
+
+Targets (2-core CPU, Mesa llvmpipe, 512², AA off): radial >= 40 fps at 100K
+triangles, view-independent modes >= 35 fps at 150K, every mode <= 1.2x plain.
+This is a benchmark, not a test: numbers depend on the machine and its load
+(printed with the results).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import platform
+import sys
+
+from _common import inkedu, load_average, median, shared_mesh, timed
+
+MODES = ("toon", "contour", "radial", "mean", "gaussian", "max", "min")
+VIEW_INDEPENDENT = ("mean", "gaussian", "max", "min")
+
+
+def meshes(names):
+    out = []
+    for name in names:
+        if name == "koala_100k":
+            m = shared_mesh("koala_100k.obj")
+            if m is None:
+                print("(../shared/meshes/koala_100k.obj not found; skipped)", file=sys.stderr)
+                continue
+        else:
+            m = inkedu.data.load(name)
+        out.append((name, m))
+    return out
+
+
+def _mode_style(m, style):
+    """'radial+outline' = radial with outline_px=1.5; 'radial+sc' = with the suggestive overlay."""
+    base, _, extra = m.partition("+")
+    st = dict(style)
+    if extra == "outline":
+        st["outline_px"] = 1.5
+    elif extra == "sc":
+        st["suggestive"] = True
+    elif extra:
+        raise SystemExit(f"unknown mode suffix {extra!r}")
+    return base, st
+
+
+def bench_one(renderer, mesh, frames, warmup, modes, **style):
+    times = {m: [] for m in modes}
+    times["plain"] = []
+    for m in modes:  # upload + curvature + auto gains outside the timing
+        base, st = _mode_style(m, style)
+        renderer.render(mesh, mode=base, camera=inkedu.orbit(mesh), **st)
+    renderer.render_plain(mesh, camera=inkedu.orbit(mesh))
+    for i in range(warmup + frames):
+        cam = inkedu.orbit(mesh, azimuth=360.0 * i / max(frames, 1), elevation=15.0)
+        for m in modes:
+            base, st = _mode_style(m, style)
+            ms, _ = timed(lambda: renderer.render(mesh, mode=base, camera=cam, **st))
+            if i >= warmup:
+                times[m].append(ms)
+        ms, _ = timed(lambda: renderer.render_plain(mesh, camera=cam))
+        if i >= warmup:
+            times["plain"].append(ms)
+    return {k: median(v) for k, v in times.items()}
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--meshes", nargs="+", default=["koala_100k", "rock_150k"])
+    ap.add_argument("--sizes", nargs="+", type=int, default=[512, 1024])
+    ap.add_argument("--frames", type=int, default=30)
+    ap.add_argument("--warmup", type=int, default=3)
+    ap.add_argument("--aa", action="store_true", help="4x MSAA (default off)")
+    ap.add_argument("--modes", nargs="+", default=list(MODES),
+                    help="modes; 'radial+sc' adds the suggestive overlay, 'radial+outline' the outline pass")
+    ap.add_argument("--per-view", default="gpu", choices=("gpu", "cpu"))
+    ap.add_argument("--json", help="also write the results here")
+    a = ap.parse_args(argv)
+
+    rows = []
+    print(f"# inkedu render benchmark  python {platform.python_version()}  load {load_average()}")
+    for name, mesh in meshes(a.meshes):
+        for size in a.sizes:
+            with inkedu.InkRenderer(size, size, antialias=a.aa) as r:
+                if not rows:
+                    print(f"# GL renderer: {r.gl_renderer} ({r.backend}), AA {'on' if a.aa else 'off'}, "
+                          f"per_view={a.per_view}, {a.frames} frames after {a.warmup} warm-up")
+                    print(f"{'mesh':<11} {'faces':>7} {'size':>5} {'mode':<14} {'ms':>8} {'fps':>7} {'x plain':>8}")
+                res = bench_one(r, mesh, a.frames, a.warmup, a.modes, per_view=a.per_view)
+            plain = res["plain"]
+            for m in list(a.modes) + ["plain"]:
+                ms = res[m]
+                row = dict(mesh=name, faces=int(len(mesh.faces)), size=size, mode=m, ms=ms,
+                           fps=1000.0 / ms, ratio=ms / plain)
+                rows.append(row)
+                print(f"{name:<11} {row['faces']:>7} {size:>5} {m:<14} {ms:8.1f} {row['fps']:7.1f} {row['ratio']:8.2f}")
+            sys.stdout.flush()
+    print(f"# load after: {load_average()}")
+    # targets
+    def get(mesh, size, mode):
+        for r_ in rows:
+            if r_["mesh"] == mesh and r_["size"] == size and r_["mode"] == mode:
+                return r_
+        return None
+
+    if not a.aa and 512 in a.sizes:
+        rad = get("koala_100k", 512, "radial")
+        if rad:
+            print(f"target radial >= 40 fps at 100K, 512²: {rad['fps']:.1f} fps "
+                  f"{'OK' if rad['fps'] >= 40 else 'MISSED'}")
+        vi = [get("rock_150k", 512, m) for m in VIEW_INDEPENDENT]
+        vi = [v for v in vi if v]
+        if vi:
+            worst = min(v["fps"] for v in vi)
+            print(f"target view-independent >= 35 fps at 150K, 512²: worst {worst:.1f} fps "
+                  f"{'OK' if worst >= 35 else 'MISSED'}")
+        ratios = [r_["ratio"] for r_ in rows if r_["size"] == 512 and r_["mode"] in MODES]
+        if ratios:
+            print(f"target every mode <= 1.2x plain (512²): worst {max(ratios):.2f}x "
+                  f"{'OK' if max(ratios) <= 1.2 else 'MISSED'}")
+    if a.json:
+        with open(a.json, "w") as fh:
+            json.dump(rows, fh, indent=1)
+    return rows
+
+
+if __name__ == "__main__":
+    main()

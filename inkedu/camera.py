@@ -1,0 +1,320 @@
+"""Cameras for the ink renderer: a frozen :class:`Camera`, :func:`orbit`, :func:`look_at`.
+
+The paper puts the light at the eye, so the camera is the one thing that makes
+pass 1 (``L·n = n·v``) and the radial pass (``k_r``, ``D_w k_r``) change from
+frame to frame.  A :class:`Camera` is a plain, immutable record (position,
+target, up, vertical field of view, clip planes); :attr:`Camera.pose` gives the
+4×4 camera-to-world matrix in the OpenGL convention (the camera looks down its
+local −z axis, y is up), which is what pyrender expects.
+
+:func:`orbit` frames a mesh deterministically: the camera sits on a sphere
+around the centre of the mesh's axis-aligned bounding box, far enough that the
+bounding sphere (radius = half the box diagonal) fits the field of view.
+
+Examples
+--------
+>>> import numpy as np
+>>> from inkedu.camera import look_at, orbit
+>>> cam = look_at((0, 0, 5), (0, 0, 0))
+>>> np.allclose(cam.pose[:3, 3], (0, 0, 5))
+True
+>>> np.allclose(cam.pose[:3, 2], (0, 0, 1))   # the camera looks down -z
+True
+>>> verts = np.array([[-1., -1, -1], [1, 1, 1]])
+>>> cam = orbit(verts, azimuth=90)           # on +x, looking toward -x
+>>> bool(cam.position[0] > 0 and abs(cam.position[2]) < 1e-9)
+True
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .errors import MeshError, ParameterError
+
+__all__ = ["Camera", "look_at", "orbit", "bounding_sphere", "as_camera", "DEFAULT_YFOV"]
+
+#: Default vertical field of view, radians (30 degrees).
+DEFAULT_YFOV = math.radians(30.0)
+
+
+def _vec3(value, name) -> np.ndarray:
+    try:
+        arr = np.asarray(value, dtype=float).reshape(-1)
+    except (TypeError, ValueError) as exc:
+        raise ParameterError(f"{name} must be 3 numbers, got {value!r}") from exc
+    if arr.shape != (3,) or not np.all(np.isfinite(arr)):
+        raise ParameterError(f"{name} must be 3 finite numbers, got {value!r}")
+    arr = arr.copy()
+    arr.setflags(write=False)
+    return arr
+
+
+@dataclass(frozen=True, eq=False)
+class Camera:
+    """A perspective camera: where it is, what it looks at, how wide it sees.
+
+    Parameters
+    ----------
+    position : (3,) float
+        Eye position in mesh coordinates.
+    target : (3,) float
+        The point the camera looks at.
+    up : (3,) float
+        Approximate up direction (re-orthogonalised; need not be unit).
+    yfov : float
+        Vertical field of view in **radians**, in (0, pi).
+    znear, zfar : float
+        Clip-plane distances, ``0 < znear < zfar``.
+
+    Attributes
+    ----------
+    pose : (4, 4) float
+        Camera-to-world matrix (OpenGL convention: the camera looks down its
+        local −z axis, local +y is up).
+    direction : (3,) float
+        Unit viewing direction (from position toward target).
+    """
+
+    position: np.ndarray
+    target: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    up: np.ndarray = field(default_factory=lambda: np.array([0.0, 1.0, 0.0]))
+    yfov: float = DEFAULT_YFOV
+    znear: float = 0.01
+    zfar: float = 100.0
+
+    def __post_init__(self):
+        pos = _vec3(self.position, "position")
+        tgt = _vec3(self.target, "target")
+        up = _vec3(self.up, "up")
+        object.__setattr__(self, "position", pos)
+        object.__setattr__(self, "target", tgt)
+        object.__setattr__(self, "up", up)
+        if np.linalg.norm(tgt - pos) < 1e-12:
+            raise ParameterError("camera position and target coincide; move the camera away")
+        yfov = float(self.yfov)
+        if not (0.0 < yfov < math.pi):
+            raise ParameterError(
+                f"yfov is in radians and must lie in (0, pi); got {self.yfov!r} "
+                "(did you pass degrees? use math.radians)"
+            )
+        object.__setattr__(self, "yfov", yfov)
+        zn, zf = float(self.znear), float(self.zfar)
+        if not (np.isfinite(zn) and np.isfinite(zf) and 0.0 < zn < zf):
+            raise ParameterError(f"need 0 < znear < zfar, got znear={zn}, zfar={zf}")
+        object.__setattr__(self, "znear", zn)
+        object.__setattr__(self, "zfar", zf)
+
+    @property
+    def direction(self) -> np.ndarray:
+        d = self.target - self.position
+        return d / np.linalg.norm(d)
+
+    @property
+    def pose(self) -> np.ndarray:
+        z = -self.direction  # camera looks down -z
+        up = self.up
+        x = np.cross(up, z)
+        if np.linalg.norm(x) < 1e-9 * max(np.linalg.norm(up), 1e-300):
+            # up is parallel to the viewing direction: pick any perpendicular
+            alt = np.array([0.0, 0.0, -1.0]) if abs(z[1]) > 0.9 else np.array([0.0, 1.0, 0.0])
+            x = np.cross(alt, z)
+        x = x / np.linalg.norm(x)
+        y = np.cross(z, x)
+        m = np.eye(4)
+        m[:3, 0], m[:3, 1], m[:3, 2], m[:3, 3] = x, y, z, self.position
+        return m
+
+    def with_clip(self, znear: float, zfar: float) -> "Camera":
+        """The same camera with other clip planes."""
+        return Camera(self.position, self.target, self.up, self.yfov, znear, zfar)
+
+    def __repr__(self):
+        p = ", ".join(f"{v:.4g}" for v in self.position)
+        t = ", ".join(f"{v:.4g}" for v in self.target)
+        return (f"Camera(position=({p}), target=({t}), yfov={math.degrees(self.yfov):.1f} deg, "
+                f"znear={self.znear:.3g}, zfar={self.zfar:.3g})")
+
+
+def _vertices_of(mesh) -> np.ndarray:
+    if hasattr(mesh, "vertices"):
+        v = np.asarray(mesh.vertices, dtype=float)
+    elif isinstance(mesh, tuple) and len(mesh) == 2:
+        v = np.asarray(mesh[0], dtype=float)
+    else:
+        v = np.asarray(mesh, dtype=float)
+    if v.ndim != 2 or v.shape[1] != 3 or len(v) == 0:
+        raise MeshError("cannot frame the camera: the mesh has no (n, 3) vertices")
+    if not np.all(np.isfinite(v)):
+        raise MeshError("cannot frame the camera: the mesh has NaN or infinite vertices")
+    return v
+
+
+def bounding_sphere(mesh) -> tuple[np.ndarray, float]:
+    """Centre and radius of the sphere around the axis-aligned bounding box.
+
+    Deterministic and cheap (not the minimal sphere): centre = box centre,
+    radius = half the box diagonal (at least a tiny positive number).
+
+    Parameters
+    ----------
+    mesh : trimesh.Trimesh, (V, F) tuple or (n, 3) array
+
+    Returns
+    -------
+    center : (3,) float
+    radius : float
+    """
+    v = _vertices_of(mesh)
+    lo, hi = v.min(axis=0), v.max(axis=0)
+    center = 0.5 * (lo + hi)
+    radius = 0.5 * float(np.linalg.norm(hi - lo))
+    return center, max(radius, 1e-9)
+
+
+def _clip_for(position, center, radius):
+    d = float(np.linalg.norm(np.asarray(position) - center))
+    zfar = d + 2.0 * radius
+    znear = max(d - 1.5 * radius, zfar * 1e-4)
+    return znear, zfar
+
+
+def look_at(eye, target, up=(0.0, 1.0, 0.0), yfov: float = DEFAULT_YFOV,
+            znear: float | None = None, zfar: float | None = None) -> Camera:
+    """A camera at ``eye`` looking at ``target``.
+
+    Parameters
+    ----------
+    eye, target : (3,) float
+    up : (3,) float, default (0, 1, 0)
+    yfov : float
+        Vertical field of view in radians.
+    znear, zfar : float, optional
+        Clip planes; default: ``znear = distance / 1000``, ``zfar = distance * 10``.
+
+    Returns
+    -------
+    Camera
+    """
+    eye = _vec3(eye, "eye")
+    target = _vec3(target, "target")
+    d = float(np.linalg.norm(target - eye))
+    if d < 1e-12:
+        raise ParameterError("look_at: eye and target coincide")
+    if znear is None:
+        znear = d * 1e-3
+    if zfar is None:
+        zfar = d * 10.0
+    return Camera(eye, target, up, yfov, znear, zfar)
+
+
+def orbit(mesh, azimuth: float = 0.0, elevation: float = 0.0, distance: float | None = None,
+          yfov: float = DEFAULT_YFOV, margin: float = 1.05) -> Camera:
+    """A camera on a sphere around ``mesh``, looking at its centre.
+
+    Parameters
+    ----------
+    mesh : trimesh.Trimesh, (V, F) tuple or (n, 3) vertex array
+        What to frame (its bounding sphere, see :func:`bounding_sphere`).
+    azimuth : float
+        Degrees about the y (up) axis; 0 puts the camera on +z looking toward
+        −z, 90 on +x.
+    elevation : float
+        Degrees above the x–z plane (90 looks straight down).
+    distance : float, optional
+        Distance from the centre. Default: the bounding sphere just fits the
+        vertical field of view, times ``margin``.
+    yfov : float
+        Vertical field of view in radians.
+    margin : float
+        Extra room around the bounding sphere when ``distance`` is None.
+
+    Returns
+    -------
+    Camera
+        With clip planes that enclose the bounding sphere.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> cam = orbit(np.array([[-1., -1, -1], [1, 1, 1]]))
+    >>> bool(cam.position[2] > 0)
+    True
+    """
+    center, radius = bounding_sphere(mesh)
+    try:
+        az = math.radians(float(azimuth))
+        el = math.radians(float(elevation))
+    except (TypeError, ValueError) as exc:
+        raise ParameterError("azimuth and elevation are numbers of degrees") from exc
+    if distance is None:
+        if not (0.0 < float(yfov) < math.pi):
+            raise ParameterError(f"yfov is in radians, in (0, pi); got {yfov!r}")
+        distance = float(margin) * radius / math.sin(0.5 * float(yfov))
+    distance = float(distance)
+    if not (np.isfinite(distance) and distance > 0):
+        raise ParameterError(f"distance must be a positive number, got {distance!r}")
+    direction = np.array([math.cos(el) * math.sin(az), math.sin(el), math.cos(el) * math.cos(az)])
+    position = center + distance * direction
+    up = np.array([0.0, 1.0, 0.0])
+    if abs(direction[1]) > 0.999:  # looking straight down/up: use -z/+z as up
+        up = np.array([-math.sin(az), 0.0, -math.cos(az)]) * np.sign(direction[1])
+    znear, zfar = _clip_for(position, center, radius)
+    return Camera(position, center, up, yfov, znear, zfar)
+
+
+def as_camera(camera, mesh=None) -> Camera:
+    """Turn what ``InkRenderer.render(camera=...)`` accepts into a :class:`Camera`.
+
+    Parameters
+    ----------
+    camera : Camera, (4, 4) pose, (3,) position or None
+        None → ``orbit(mesh)``; a pose keeps its orientation (clip planes from
+        the mesh); a position looks at the mesh's centre.
+    mesh : optional
+        Needed for None, a pose or a position.
+    """
+    if isinstance(camera, Camera):
+        return camera
+    if camera is None:
+        if mesh is None:
+            raise ParameterError("no camera given and no mesh to frame")
+        return orbit(mesh)
+    try:
+        arr = np.asarray(camera, dtype=float)
+    except (TypeError, ValueError) as exc:
+        raise ParameterError(
+            f"camera must be an inkedu Camera, a (4, 4) pose or a (3,) position; got {camera!r}"
+        ) from exc
+    if arr.shape == (4, 4):
+        if not np.all(np.isfinite(arr)):
+            raise ParameterError("camera pose has NaN or infinite entries")
+        pos = arr[:3, 3]
+        fwd = -arr[:3, 2]
+        if np.linalg.norm(fwd) < 1e-12:
+            raise ParameterError("camera pose has a zero z axis")
+        fwd = fwd / np.linalg.norm(fwd)
+        up = arr[:3, 1]
+        if mesh is not None:
+            center, radius = bounding_sphere(mesh)
+            dist = max(float(np.dot(center - pos, fwd)), radius * 1e-3)
+            znear, zfar = _clip_for(pos, center, radius)
+        else:
+            dist, znear, zfar = 1.0, 0.01, 100.0
+        return Camera(pos, pos + dist * fwd, up, DEFAULT_YFOV, znear, zfar)
+    if arr.shape == (3,):
+        if mesh is None:
+            return look_at(arr, (0.0, 0.0, 0.0))
+        center, radius = bounding_sphere(mesh)
+        if np.linalg.norm(arr - center) < 1e-12:
+            raise ParameterError("camera position is at the mesh's centre")
+        znear, zfar = _clip_for(arr, center, radius)
+        d = arr - center
+        up = (0.0, 1.0, 0.0) if abs(d[1]) < 0.999 * np.linalg.norm(d) else (0.0, 0.0, -1.0)
+        return Camera(arr, center, up, DEFAULT_YFOV, znear, zfar)
+    raise ParameterError(
+        f"camera must be an inkedu Camera, a (4, 4) pose or a (3,) position; got shape {arr.shape}"
+    )

@@ -1,0 +1,614 @@
+"""The only module that touches pyrender's private attributes.
+
+inkedu renders through one :class:`pyrender.OffscreenRenderer`, but needs four
+things pyrender does not offer publicly.  Each is done here, in one place, and
+tested in ``tests/test_pyrender_adapter.py``:
+
+1. **Custom shaders** — pyrender asks its ``Renderer._program_cache`` for a
+   program for each primitive.  :class:`InkProgramCache` replaces that cache:
+   while an ink program is *active* it returns it for every request, otherwise
+   it delegates to pyrender's own cache (so a plain pyrender render with the
+   default shaders still works in the same context, e.g. for benchmarks).
+2. **Single-sampled offscreen framebuffer** — pyrender forces 4× MSAA
+   renderbuffers on offscreen rendering, which costs a lot on a software
+   rasteriser (Mesa llvmpipe).  With ``antialias=False`` the framebuffer is
+   single-sampled (no blit); with ``antialias=True`` pyrender's MSAA stays.
+3. **Colour-only readback** — pyrender always reads the depth buffer back
+   too; here depth is read only when asked.
+4. **Extra vertex buffers** — a dynamic per-vertex buffer (attribute
+   location :data:`PERVIEW_LOCATION`) added to a primitive's vertex array, for
+   the NumPy per-view path that uploads ``n·v, k_r, D_w k_r, sc_test`` each
+   frame.  Primitives are put into the GL context here (rather than lazily by
+   pyrender) so the buffer can be attached.
+
+It also fixes one pyrender EGL flaw: ``EGLPlatform.delete_context`` calls
+``eglTerminate`` on the display shared by every renderer in the process,
+killing the others; here the display is terminated only when the last
+context on it is gone, and the context is released before it is destroyed so
+its memory is really freed (200 create/render/close cycles do not grow).
+
+Every GL failure is re-raised as :class:`inkedu.BackendError`.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import threading
+import types
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import BackendError, InkeduError
+from .backend import ensure_backend
+
+__all__ = [
+    "SHADER_DIR",
+    "PERVIEW_LOCATION",
+    "GLSession",
+    "InkShaderProgram",
+    "InkProgramCache",
+    "gl_errors_as_backend_error",
+]
+
+#: Where the ink GLSL files live.
+SHADER_DIR = Path(__file__).resolve().parent / "shaders"
+
+#: Attribute location of the per-view buffer of the CPU path (pyrender uses
+#: 0–5 for position, normal, tangent, texcoord_0, texcoord_1, color_0 and 6–9
+#: for the instance matrix).
+PERVIEW_LOCATION = 10
+
+_egl_lock = threading.Lock()
+_egl_display_users: dict[int, int] = {}
+
+
+class gl_errors_as_backend_error:
+    """Context manager: any non-inkedu exception inside becomes a BackendError."""
+
+    def __init__(self, what: str):
+        self.what = what
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, exc_type, exc, tb):
+        if exc is None or isinstance(exc, InkeduError) or not isinstance(exc, Exception):
+            return False
+        raise BackendError(f"OpenGL failed while {self.what}: {type(exc).__name__}: {exc}") from exc
+
+
+def _gl():
+    import OpenGL.GL as GL  # noqa: N811 (imported after ensure_backend)
+
+    return GL
+
+
+class InkShaderProgram:
+    """A compiled GLSL program from ``shaders/`` with ``#define`` lines.
+
+    Duck-types pyrender's ``ShaderProgram`` (``_add_to_context``,
+    ``_in_context``, ``_bind``, ``_unbind``, ``set_uniform``, ``delete``) so
+    pyrender's forward pass can bind it and set its camera uniforms.
+    Uniform locations are cached; unknown uniform names are ignored (pyrender
+    sets material uniforms the ink shader does not have).
+
+    Parameters
+    ----------
+    vertex, fragment : str
+        File names in :data:`SHADER_DIR`.
+    defines : dict
+        ``{NAME: value}``; inserted as ``#define NAME value`` after ``#version``.
+    """
+
+    def __init__(self, vertex: str, fragment: str, defines: dict | None = None):
+        self.vertex = vertex
+        self.fragment = fragment
+        self.defines = dict(defines or {})
+        self._program_id = None
+        self._vao_id = None
+        self._locations: dict[str, int] = {}
+
+    def source(self, name: str) -> str:
+        text = (SHADER_DIR / name).read_text()
+        lines = text.splitlines()
+        if not lines or not lines[0].startswith("#version"):
+            raise BackendError(f"shader {name} must start with a #version line")
+        defs = [f"#define {k} {v}" for k, v in sorted(self.defines.items())]
+        return "\n".join([lines[0], *defs, *lines[1:]]) + "\n"
+
+    def _add_to_context(self):
+        GL = _gl()
+        from OpenGL.GL import shaders as glsh
+
+        if self._program_id is not None:
+            return
+        try:
+            vs = glsh.compileShader(self.source(self.vertex), GL.GL_VERTEX_SHADER)
+            fs = glsh.compileShader(self.source(self.fragment), GL.GL_FRAGMENT_SHADER)
+            self._vao_id = GL.glGenVertexArrays(1)
+            GL.glBindVertexArray(self._vao_id)
+            self._program_id = glsh.compileProgram(vs, fs)
+            GL.glBindVertexArray(0)
+            GL.glDeleteShader(vs)
+            GL.glDeleteShader(fs)
+        except InkeduError:
+            raise
+        except Exception as exc:
+            raise BackendError(
+                f"the ink shaders {self.vertex}/{self.fragment} (defines {self.defines}) "
+                f"failed to compile or link: {exc}"
+            ) from exc
+        self._locations = {}
+
+    def _in_context(self) -> bool:
+        return self._program_id is not None
+
+    def _bind(self):
+        if self._program_id is None:
+            raise BackendError("ink shader program used before it was compiled")
+        _gl().glUseProgram(self._program_id)
+
+    def _unbind(self):
+        _gl().glUseProgram(0)
+
+    def delete(self):
+        if self._program_id is not None:
+            GL = _gl()
+            GL.glDeleteProgram(self._program_id)
+            if self._vao_id is not None:
+                GL.glDeleteVertexArrays(1, [self._vao_id])
+        self._program_id = None
+        self._vao_id = None
+        self._locations = {}
+
+    def location(self, name: str) -> int:
+        loc = self._locations.get(name)
+        if loc is None:
+            loc = int(_gl().glGetUniformLocation(self._program_id, name))
+            self._locations[name] = loc
+        return loc
+
+    def set_uniform(self, name, value, unsigned=False):
+        """Set a uniform (float, int, bool, (n,) or (4, 4) array); unknown names are ignored."""
+        loc = self.location(name)
+        if loc < 0:
+            return
+        GL = _gl()
+        if isinstance(value, (bool, np.bool_)):
+            GL.glUniform1i(loc, int(value))
+        elif isinstance(value, (int, np.integer)):
+            GL.glUniform1i(loc, int(value))
+        elif isinstance(value, (float, np.floating)):
+            GL.glUniform1f(loc, float(value))
+        else:
+            a = np.asarray(value, dtype=np.float32)
+            if a.shape == (4, 4):
+                GL.glUniformMatrix4fv(loc, 1, GL.GL_TRUE, np.ascontiguousarray(a))
+            elif a.shape == (3, 3):
+                GL.glUniformMatrix3fv(loc, 1, GL.GL_TRUE, np.ascontiguousarray(a))
+            elif a.ndim == 1 and 1 <= a.size <= 4:
+                fn = (GL.glUniform1fv, GL.glUniform2fv, GL.glUniform3fv, GL.glUniform4fv)[a.size - 1]
+                fn(loc, 1, a)
+            else:
+                raise BackendError(f"cannot set uniform {name} from shape {a.shape}")
+
+
+class InkProgramCache:
+    """Stands in for pyrender's ``ShaderProgramCache``.
+
+    ``active`` (an :class:`InkShaderProgram` or None): while set, every
+    ``get_program`` call returns it; otherwise pyrender's original cache
+    answers (default shaders).  Ink programs are kept by (vertex, fragment,
+    defines) and compiled once per context.
+    """
+
+    def __init__(self, original):
+        self.original = original
+        self.active = None
+        self._programs: dict[tuple, InkShaderProgram] = {}
+
+    def ink_program(self, vertex: str, fragment: str, defines: dict) -> InkShaderProgram:
+        key = (vertex, fragment, tuple(sorted(defines.items())))
+        prog = self._programs.get(key)
+        if prog is None:
+            prog = InkShaderProgram(vertex, fragment, defines)
+            self._programs[key] = prog
+        if not prog._in_context():
+            prog._add_to_context()
+        return prog
+
+    @property
+    def n_programs(self) -> int:
+        return len(self._programs)
+
+    def get_program(self, vertex_shader, fragment_shader, geometry_shader=None, defines=None):
+        if self.active is not None:
+            return self.active
+        return self.original.get_program(vertex_shader, fragment_shader, geometry_shader, defines)
+
+    def clear(self):
+        for p in self._programs.values():
+            p.delete()
+        self._programs = {}
+        self.original.clear()
+
+
+def _patch_egl_platform(platform):
+    """Make ``delete_context`` release then destroy the context, and terminate the
+    (process-wide) display only when no other inkedu context uses it."""
+    display = getattr(platform, "_egl_display", None)
+    if display is None:
+        return
+    key = ctypes.cast(display, ctypes.c_void_p).value if not isinstance(display, int) else display
+    with _egl_lock:
+        _egl_display_users[key] = _egl_display_users.get(key, 0) + 1
+
+    def delete_context(self):
+        from OpenGL.EGL import (EGL_NO_CONTEXT, EGL_NO_SURFACE, eglDestroyContext,
+                                eglMakeCurrent, eglTerminate)
+
+        if self._egl_display is None:
+            return
+        if self._egl_context is not None:
+            eglMakeCurrent(self._egl_display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT)
+            eglDestroyContext(self._egl_display, self._egl_context)
+            self._egl_context = None
+        with _egl_lock:
+            left = _egl_display_users.get(key, 1) - 1
+            if left <= 0:
+                _egl_display_users.pop(key, None)
+            else:
+                _egl_display_users[key] = left
+        if left <= 0:
+            eglTerminate(self._egl_display)
+        self._egl_display = None
+
+    platform.delete_context = types.MethodType(delete_context, platform)
+
+
+class GLSession:
+    """One pyrender offscreen context, patched for ink rendering.
+
+    Parameters
+    ----------
+    width, height : int
+        Viewport size in pixels.
+    antialias : bool
+        Keep pyrender's 4× MSAA framebuffer (True) or render single-sampled.
+
+    Attributes
+    ----------
+    renderer : pyrender.Renderer
+        The inner renderer (its program cache is an :class:`InkProgramCache`).
+    programs : InkProgramCache
+    backend : str
+        ``"egl"`` or ``"osmesa"``.
+    """
+
+    def __init__(self, width: int, height: int, antialias: bool = False):
+        self.backend = ensure_backend()
+        self.width, self.height = int(width), int(height)
+        self.antialias = bool(antialias)
+        self._want_depth = False
+        self._closed = True
+        try:
+            import pyrender
+
+            self._osr = pyrender.OffscreenRenderer(self.width, self.height)
+        except InkeduError:
+            raise
+        except Exception as exc:
+            raise BackendError(
+                f"cannot create a {self.backend} OpenGL context of {self.width}x{self.height}: "
+                f"{type(exc).__name__}: {exc}"
+            ) from exc
+        self._closed = False
+        if self.backend == "egl":
+            _patch_egl_platform(self._osr._platform)
+        self.renderer = self._osr._renderer
+        self.programs = InkProgramCache(self.renderer._program_cache)
+        self.renderer._program_cache = self.programs
+        self.renderer._configure_main_framebuffer = types.MethodType(_configure_main_framebuffer, self.renderer)
+        self.renderer._read_main_framebuffer = types.MethodType(_read_main_framebuffer, self.renderer)
+        self.renderer._ink_antialias = self.antialias
+        self.renderer._ink_want_depth = False
+        self.renderer._ink_post_draw = None
+        self._buffers: dict[int, tuple[int, int]] = {}  # id(primitive) -> (buffer id, size)
+
+    # ------------------------------------------------------------------ context
+    @property
+    def closed(self) -> bool:
+        return self._closed
+
+    def make_current(self):
+        if self._closed:
+            raise BackendError("this renderer is closed; create a new InkRenderer")
+        with gl_errors_as_backend_error("making the context current"):
+            self._osr._platform.make_current()
+
+    @property
+    def gl_renderer_name(self) -> str:
+        self.make_current()
+        GL = _gl()
+        return GL.glGetString(GL.GL_RENDERER).decode("ascii", "replace")
+
+    @property
+    def samples(self) -> int:
+        """Samples per pixel of the framebuffer drawn into (0 = single-sampled)."""
+        self.make_current()
+        GL = _gl()
+        r = self.renderer
+        if r._main_fb_ms is None:
+            r._configure_main_framebuffer()
+        GL.glBindFramebuffer(GL.GL_DRAW_FRAMEBUFFER, r._main_fb_ms)
+        return int(GL.glGetIntegerv(GL.GL_SAMPLES))
+
+    def close(self):
+        """Free every GL resource and the context (idempotent)."""
+        if self._closed:
+            return
+        self._closed = True
+        try:
+            self._osr._platform.make_current()
+            self.renderer.delete()
+        except Exception:
+            pass
+        try:
+            self._osr._platform.delete_context()
+        except Exception:
+            pass
+        self._osr._renderer = None
+        self._osr._platform = None
+        self._osr = None
+        self.renderer = None
+        self._buffers = {}
+
+    # ------------------------------------------------------------------ meshes
+    def ensure_in_context(self, mesh):
+        """Upload a pyrender Mesh's primitives now (pyrender would do it lazily)."""
+        self.make_current()
+        with gl_errors_as_backend_error("uploading vertex attributes"):
+            for p in mesh.primitives:
+                if p._vaid is None:
+                    p._add_to_context()
+            self.renderer._meshes.add(mesh)
+
+    def forget_mesh(self, mesh):
+        """Delete a pyrender Mesh's GL buffers now."""
+        if self._closed:
+            return
+        self.make_current()
+        with gl_errors_as_backend_error("deleting vertex buffers"):
+            for p in mesh.primitives:
+                self._buffers.pop(id(p), None)
+                if p._vaid is not None:
+                    p.delete()
+            self.renderer._meshes.discard(mesh)
+
+    @staticmethod
+    def primitive_buffers(primitive) -> list:
+        """The GL buffer names of a primitive (vertex data, instance matrices, indices…)."""
+        return list(primitive._buffers)
+
+    def set_vertex_buffer(self, primitive, data: np.ndarray, location: int = PERVIEW_LOCATION):
+        """Attach (first call) or refill a float32 (n, k) per-vertex buffer at ``location``."""
+        GL = _gl()
+        data = np.ascontiguousarray(data, dtype=np.float32)
+        if data.ndim != 2 or data.shape[0] != len(primitive.positions) or not 1 <= data.shape[1] <= 4:
+            raise BackendError(f"per-vertex buffer must be (n, 1..4), got {data.shape}")
+        self.make_current()
+        with gl_errors_as_backend_error("uploading a per-vertex buffer"):
+            entry = self._buffers.get(id(primitive))
+            if entry is None:
+                if primitive._vaid is None:
+                    primitive._add_to_context()
+                buf = int(GL.glGenBuffers(1))
+                primitive._buffers.append(buf)  # deleted with the primitive
+                GL.glBindVertexArray(primitive._vaid)
+                GL.glBindBuffer(GL.GL_ARRAY_BUFFER, buf)
+                GL.glBufferData(GL.GL_ARRAY_BUFFER, data.nbytes, data, GL.GL_STREAM_DRAW)
+                GL.glVertexAttribPointer(location, data.shape[1], GL.GL_FLOAT, GL.GL_FALSE, 0, ctypes.c_void_p(0))
+                GL.glEnableVertexAttribArray(location)
+                GL.glBindVertexArray(0)
+                GL.glBindBuffer(GL.GL_ARRAY_BUFFER, 0)
+                self._buffers[id(primitive)] = (buf, data.nbytes)
+            else:
+                buf, size = entry
+                GL.glBindBuffer(GL.GL_ARRAY_BUFFER, buf)
+                if size != data.nbytes:
+                    raise BackendError("per-vertex buffer changed size; re-upload the mesh")
+                GL.glBufferSubData(GL.GL_ARRAY_BUFFER, 0, data.nbytes, data)
+                GL.glBindBuffer(GL.GL_ARRAY_BUFFER, 0)
+
+    def read_vertex_buffer(self, primitive) -> np.ndarray:
+        """Read the per-vertex buffer back (for tests)."""
+        GL = _gl()
+        buf, size = self._buffers[id(primitive)]
+        self.make_current()
+        GL.glBindBuffer(GL.GL_ARRAY_BUFFER, buf)
+        raw = GL.glGetBufferSubData(GL.GL_ARRAY_BUFFER, 0, size)
+        GL.glBindBuffer(GL.GL_ARRAY_BUFFER, 0)
+        return np.frombuffer(bytes(raw), dtype=np.float32)
+
+    # ------------------------------------------------------------------ textures
+    def make_texture(self, rgb: np.ndarray, filter: str) -> int:
+        """A 2D RGB8 texture, row 0 = v 0; clamp-to-edge, no mipmaps, ``filter`` both ways."""
+        GL = _gl()
+        rgb = np.ascontiguousarray(rgb, dtype=np.uint8)
+        if rgb.ndim != 3 or rgb.shape[2] != 3:
+            raise BackendError(f"texture must be (h, w, 3) uint8, got {rgb.shape}")
+        f = {"linear": GL.GL_LINEAR, "nearest": GL.GL_NEAREST}[filter]
+        self.make_current()
+        with gl_errors_as_backend_error("creating an ink texture"):
+            tex = int(GL.glGenTextures(1))
+            GL.glBindTexture(GL.GL_TEXTURE_2D, tex)
+            GL.glPixelStorei(GL.GL_UNPACK_ALIGNMENT, 1)
+            GL.glTexImage2D(GL.GL_TEXTURE_2D, 0, GL.GL_RGB8, rgb.shape[1], rgb.shape[0], 0,
+                            GL.GL_RGB, GL.GL_UNSIGNED_BYTE, rgb)
+            GL.glTexParameteri(GL.GL_TEXTURE_2D, GL.GL_TEXTURE_MIN_FILTER, f)
+            GL.glTexParameteri(GL.GL_TEXTURE_2D, GL.GL_TEXTURE_MAG_FILTER, f)
+            GL.glTexParameteri(GL.GL_TEXTURE_2D, GL.GL_TEXTURE_WRAP_S, GL.GL_CLAMP_TO_EDGE)
+            GL.glTexParameteri(GL.GL_TEXTURE_2D, GL.GL_TEXTURE_WRAP_T, GL.GL_CLAMP_TO_EDGE)
+            GL.glTexParameteri(GL.GL_TEXTURE_2D, GL.GL_TEXTURE_BASE_LEVEL, 0)
+            GL.glTexParameteri(GL.GL_TEXTURE_2D, GL.GL_TEXTURE_MAX_LEVEL, 0)
+            GL.glBindTexture(GL.GL_TEXTURE_2D, 0)
+        return tex
+
+    def texture_parameters(self, tex: int) -> dict:
+        """min/mag filter, wrap and max level of a texture (for tests)."""
+        GL = _gl()
+        self.make_current()
+        GL.glBindTexture(GL.GL_TEXTURE_2D, tex)
+        out = {
+            "min": int(GL.glGetTexParameteriv(GL.GL_TEXTURE_2D, GL.GL_TEXTURE_MIN_FILTER)),
+            "mag": int(GL.glGetTexParameteriv(GL.GL_TEXTURE_2D, GL.GL_TEXTURE_MAG_FILTER)),
+            "wrap_s": int(GL.glGetTexParameteriv(GL.GL_TEXTURE_2D, GL.GL_TEXTURE_WRAP_S)),
+            "wrap_t": int(GL.glGetTexParameteriv(GL.GL_TEXTURE_2D, GL.GL_TEXTURE_WRAP_T)),
+            "max_level": int(GL.glGetTexParameteriv(GL.GL_TEXTURE_2D, GL.GL_TEXTURE_MAX_LEVEL)),
+        }
+        GL.glBindTexture(GL.GL_TEXTURE_2D, 0)
+        return out
+
+    def bind_texture(self, unit: int, tex: int):
+        GL = _gl()
+        GL.glActiveTexture(GL.GL_TEXTURE0 + int(unit))
+        GL.glBindTexture(GL.GL_TEXTURE_2D, int(tex))
+        GL.glActiveTexture(GL.GL_TEXTURE0)
+
+    def delete_texture(self, tex: int):
+        if self._closed:
+            return
+        self.make_current()
+        with gl_errors_as_backend_error("deleting a texture"):
+            _gl().glDeleteTextures([int(tex)])
+
+    # ------------------------------------------------------------------ frames
+    def render(self, scene, flags: int, program=None, depth: bool = False, post_draw=None):
+        """Draw ``scene`` with ``program`` (None: pyrender's own shaders).
+
+        ``post_draw``, if given, is called with no arguments after pyrender's
+        forward pass and before the readback, with the frame's framebuffer
+        still bound: extra GL draws (the outline pass) go there.
+
+        Returns
+        -------
+        color : (h, w, 3) uint8
+        depth : (h, w) float32 linear depth (0 = background), or None
+        """
+        from pyrender.constants import RenderFlags
+
+        self.make_current()
+        r = self.renderer
+        r.viewport_width, r.viewport_height = self.width, self.height
+        r._ink_want_depth = bool(depth)
+        r._ink_post_draw = post_draw
+        self.programs.active = program
+        try:
+            with gl_errors_as_backend_error("rendering a frame"):
+                out = r.render(scene, flags | RenderFlags.OFFSCREEN)
+        finally:
+            self.programs.active = None
+            r._ink_post_draw = None
+        return out
+
+    def finish(self):
+        _gl().glFinish()
+
+    def draw_back_faces(self, primitive, program):
+        """Draw a primitive's back faces only (front faces culled) with ``program``.
+
+        For the outline pass; call it from a ``post_draw`` callback.
+        """
+        GL = _gl()
+        program._bind()
+        GL.glBindVertexArray(primitive._vaid)
+        GL.glEnable(GL.GL_DEPTH_TEST)
+        GL.glDepthFunc(GL.GL_LESS)
+        GL.glDisable(GL.GL_BLEND)
+        GL.glEnable(GL.GL_CULL_FACE)
+        GL.glCullFace(GL.GL_FRONT)
+        try:
+            GL.glDrawElementsInstanced(GL.GL_TRIANGLES, primitive.indices.size, GL.GL_UNSIGNED_INT,
+                                       ctypes.c_void_p(0), 1)
+        finally:
+            GL.glCullFace(GL.GL_BACK)
+            GL.glBindVertexArray(0)
+            program._unbind()
+
+
+# ---------------------------------------------------------------------- patched methods
+# These replace two methods of one pyrender.Renderer instance (bound with MethodType).
+
+def _configure_main_framebuffer(self):
+    GL = _gl()
+    dims = (self.viewport_width, self.viewport_height)
+    if self._main_fb is not None and self._main_fb_dims != dims:
+        self._delete_main_framebuffer()
+    if self._main_fb is not None:
+        return
+    w, h = dims
+    cb, db = GL.glGenRenderbuffers(2)
+    GL.glBindRenderbuffer(GL.GL_RENDERBUFFER, cb)
+    GL.glRenderbufferStorage(GL.GL_RENDERBUFFER, GL.GL_RGBA8, w, h)
+    GL.glBindRenderbuffer(GL.GL_RENDERBUFFER, db)
+    GL.glRenderbufferStorage(GL.GL_RENDERBUFFER, GL.GL_DEPTH_COMPONENT24, w, h)
+    fb = GL.glGenFramebuffers(1)
+    GL.glBindFramebuffer(GL.GL_DRAW_FRAMEBUFFER, fb)
+    GL.glFramebufferRenderbuffer(GL.GL_DRAW_FRAMEBUFFER, GL.GL_COLOR_ATTACHMENT0, GL.GL_RENDERBUFFER, cb)
+    GL.glFramebufferRenderbuffer(GL.GL_DRAW_FRAMEBUFFER, GL.GL_DEPTH_ATTACHMENT, GL.GL_RENDERBUFFER, db)
+    self._main_fb, self._main_cb, self._main_db = fb, cb, db
+    if self._ink_antialias:
+        cbm, dbm = GL.glGenRenderbuffers(2)
+        GL.glBindRenderbuffer(GL.GL_RENDERBUFFER, cbm)
+        GL.glRenderbufferStorageMultisample(GL.GL_RENDERBUFFER, 4, GL.GL_RGBA8, w, h)
+        GL.glBindRenderbuffer(GL.GL_RENDERBUFFER, dbm)
+        GL.glRenderbufferStorageMultisample(GL.GL_RENDERBUFFER, 4, GL.GL_DEPTH_COMPONENT24, w, h)
+        fbm = GL.glGenFramebuffers(1)
+        GL.glBindFramebuffer(GL.GL_DRAW_FRAMEBUFFER, fbm)
+        GL.glFramebufferRenderbuffer(GL.GL_DRAW_FRAMEBUFFER, GL.GL_COLOR_ATTACHMENT0, GL.GL_RENDERBUFFER, cbm)
+        GL.glFramebufferRenderbuffer(GL.GL_DRAW_FRAMEBUFFER, GL.GL_DEPTH_ATTACHMENT, GL.GL_RENDERBUFFER, dbm)
+        self._main_fb_ms, self._main_cb_ms, self._main_db_ms = fbm, cbm, dbm
+    else:  # draw straight into the single-sampled buffers
+        self._main_fb_ms, self._main_cb_ms, self._main_db_ms = fb, cb, db
+    status = GL.glCheckFramebufferStatus(GL.GL_DRAW_FRAMEBUFFER)
+    if status != GL.GL_FRAMEBUFFER_COMPLETE:
+        raise BackendError(f"offscreen framebuffer incomplete (status {status:#x})")
+    self._main_fb_dims = dims
+
+
+def _read_main_framebuffer(self, scene, flags):
+    GL = _gl()
+    w, h = self._main_fb_dims
+    want_depth = self._ink_want_depth
+    post = getattr(self, "_ink_post_draw", None)
+    if post is not None:
+        post()
+    if self._main_fb_ms != self._main_fb:
+        GL.glBindFramebuffer(GL.GL_READ_FRAMEBUFFER, self._main_fb_ms)
+        GL.glBindFramebuffer(GL.GL_DRAW_FRAMEBUFFER, self._main_fb)
+        GL.glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL.GL_COLOR_BUFFER_BIT, GL.GL_LINEAR)
+        if want_depth:
+            GL.glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL.GL_DEPTH_BUFFER_BIT, GL.GL_NEAREST)
+    GL.glBindFramebuffer(GL.GL_READ_FRAMEBUFFER, self._main_fb)
+    GL.glPixelStorei(GL.GL_PACK_ALIGNMENT, 1)
+    buf = np.empty((h, w, 3), dtype=np.uint8)  # RGB + a row flip is the cheapest readback
+    GL.glReadPixels(0, 0, w, h, GL.GL_RGB, GL.GL_UNSIGNED_BYTE, buf)
+    color = np.ascontiguousarray(buf[::-1])
+    depth = None
+    if want_depth:
+        d = np.empty((h, w), dtype=np.float32)
+        GL.glReadPixels(0, 0, w, h, GL.GL_DEPTH_COMPONENT, GL.GL_FLOAT, d)
+        d = d[::-1].copy()
+        bg = d >= 1.0
+        zn = scene.main_camera_node.camera.znear
+        zf = scene.main_camera_node.camera.zfar
+        ndc = 2.0 * d - 1.0
+        with np.errstate(divide="ignore", invalid="ignore"):
+            if zf is None:  # infinite far plane
+                lin = 2.0 * zn / (1.0 - ndc)
+            else:
+                lin = (2.0 * zn * zf) / (zf + zn - ndc * (zf - zn))
+        lin[bg] = 0.0
+        depth = lin.astype(np.float32)
+    return color, depth

@@ -1,0 +1,141 @@
+#version 330 core
+// inkedu ink renderer, vertex stage: per-view curvature terms on the GPU.
+//
+// The paper's two passes become two texture coordinates computed here, per
+// vertex, from attributes uploaded once per mesh (the paper's future work:
+// "compute curvatures and curvature derivatives in the vertex processor"):
+//   pass 1:  t1 = L.n = n.v  (light at the eye)          -> v of ramp 1
+//   pass 2:  t2 = clamp(offset + gain * value)           -> v of ramp 2
+// with value = D_w k_r (radial) or a precomputed curvature, scale-free.
+// Formulas: rtsc's compute_perview, mirrored line by line by
+// inkedu.shading.per_view (the NumPy reference).
+//
+// Defines (inserted by the adapter after #version):
+//   MODE        0 toon, 1 contour, 2 radial, 3 mean, 4 gaussian, 5 max, 6 min
+//   PERVIEW_CPU 1 when n.v, k_r, D_w k_r, sc_test come from the CPU buffer
+
+layout(location = 0) in vec3 position;
+layout(location = 1) in vec3 normal;
+layout(location = 2) in vec4 tangent;     // dir_max.xyz, k_max
+layout(location = 3) in vec2 texcoord_0;  // C0, C1  (derivative tensor, dir_max/dir_min frame)
+layout(location = 4) in vec2 texcoord_1;  // C2, C3
+layout(location = 5) in vec4 color_0;     // k_min, unused, unused, 1
+layout(location = 6) in mat4 inst_m;      // pyrender's instance matrix
+#if PERVIEW_CPU
+layout(location = 10) in vec4 perview;    // n.v, k_r, D_w k_r, sc_test from NumPy
+#endif
+
+uniform mat4 M;
+uniform mat4 V;
+uniform mat4 P;
+uniform vec3 cam_pos;
+
+uniform float value_scale;   // R^p: makes the pass-2 value scale-free
+uniform float gain;          // t2 = clamp(offset + gain * value)
+uniform float offset;
+uniform float dead_zone;     // |gain*value| <= dead_zone -> paper
+uniform float fade;          // ink fades in over (dead_zone, dead_zone + fade]
+uniform float sc_thresh;     // sug_thresh / feature_size^2
+uniform float depth_dilution;// u = depth_dilution * normalised depth
+uniform vec2 depth_range;    // distances mapped to u = 0 and u = 1
+// toon (Eq. 1): C = a_g a_m + a_l a_m + max(L.n, 0) d_l d_m
+uniform vec4 toon_coef;      // a_g, a_l, d_l, (unused)
+uniform vec2 toon_mat;       // a_m, d_m
+uniform vec3 light_pos;
+uniform int light_at_eye;
+
+// Interpolated per-vertex texture coordinates (the paper's per-vertex v):
+// v_tex = (t1, t2, u). The suggestive-contour overlay also needs
+// v_sc3 = (k_r, sc_test, n.v). Fewer varyings = cheaper triangle setup on
+// a software rasteriser, so v_sc3 exists only with SUGGESTIVE.
+out vec3 v_tex;
+#if SUGGESTIVE
+out vec3 v_sc3;
+#endif
+
+float map_value(float value) {
+    float x = gain * value;
+    float t = clamp(offset + x, 0.0, 1.0);
+    float a = abs(x);
+    float w;
+    if (fade > 0.0) {
+        float y = clamp((a - dead_zone) / fade, 0.0, 1.0);
+        w = y * y * (3.0 - 2.0 * y);
+    } else {
+        w = a > dead_zone ? 1.0 : 0.0;
+    }
+    return 1.0 + (t - 1.0) * w;
+}
+
+void main() {
+    mat4 model = M * inst_m;
+    vec4 wp4 = model * vec4(position, 1.0);
+    vec3 wp = wp4.xyz / wp4.w;
+    mat3 R = mat3(model);
+    vec3 n = normalize(R * normal);
+    vec3 e1 = R * tangent.xyz;
+    vec3 e2 = cross(n, e1);
+    float k1 = tangent.w;
+    float k2 = color_0.x;
+    vec4 C = vec4(texcoord_0, texcoord_1);
+
+    vec3 v = cam_pos - wp;
+    float dist = length(v);
+    v = v / max(dist, 1e-30);
+
+#if PERVIEW_CPU
+    float ndotv = perview.x;
+    float kr = perview.y;
+    float dwkr = perview.z;
+    float sc = perview.w;
+#else
+    // ---- rtsc compute_perview ----
+    float ndotv = dot(n, v);
+    float u = dot(e1, v);
+    float s = dot(e2, v);
+    float u2 = u * u;
+    float s2 = s * s;
+    float w2 = u2 + s2;
+    float kr = 0.5 * (k1 + k2);   // looking straight down the normal: w undefined
+    float dwkr = 0.0;
+    if (w2 > 1e-12) {
+        kr = (k1 * u2 + k2 * s2) / w2;
+        float cwww = u2 * (u * C.x + 3.0 * s * C.y) + s2 * (3.0 * u * C.z + s * C.w);
+        float tr = (k2 - k1) * u * s / w2;
+        dwkr = cwww / w2 - 2.0 * ndotv * tr * tr;
+    }
+    float nv = ndotv >= 0.0 ? max(ndotv, 1e-6) : min(ndotv, -1e-6);
+    float sc = dwkr / nv - sc_thresh;
+#endif
+
+    float value = 0.0;
+#if MODE == 2
+    value = dwkr;
+#elif MODE == 3
+    value = 0.5 * (k1 + k2);
+#elif MODE == 4
+    value = k1 * k2;
+#elif MODE == 5
+    value = k1;
+#elif MODE == 6
+    value = k2;
+#endif
+    value *= value_scale;
+
+    float t1;
+#if MODE == 0
+    vec3 L = light_at_eye != 0 ? v : normalize(light_pos - wp);
+    float ndotl = dot(n, L);
+    float c = toon_coef.x * toon_mat.x + toon_coef.y * toon_mat.x
+              + max(ndotl, 0.0) * toon_coef.z * toon_mat.y;
+    t1 = clamp(c, 0.0, 1.0);
+#else
+    t1 = ndotv;   // interpolated unclamped; the texture lookup clamps to the edge
+#endif
+    float u_coord = clamp(depth_dilution * (dist - depth_range.x) / max(depth_range.y - depth_range.x, 1e-30), 0.0, 1.0);
+    v_tex = vec3(t1, map_value(value), u_coord);
+#if SUGGESTIVE
+    v_sc3 = vec3(kr, sc, ndotv);
+#endif
+    gl_Position = P * V * vec4(wp, 1.0);
+}
