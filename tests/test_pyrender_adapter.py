@@ -178,3 +178,41 @@ def test_closing_one_context_leaves_another_working(adapter):
     b.close()  # idempotent
     with pytest.raises(BackendError, match="closed"):
         b.render(scene, 0)
+
+
+def test_rendering_from_another_thread_works():
+    """Jupyter may draw a widget from a comm-subshell thread, not the thread that
+    created the renderer: the context must follow the caller (EGL_BAD_ACCESS otherwise)."""
+    import threading
+
+    mesh = inkedu.data.load("sphere")
+    with inkedu.InkRenderer(64, 64) as r:
+        first = r.render(mesh, mode="contour")
+        out = {}
+
+        def worker(key, az):
+            try:
+                out[key] = r.render(mesh, mode="contour", camera=inkedu.orbit(mesh, azimuth=az))
+            except Exception as exc:  # pragma: no cover - reported below
+                out[key] = exc
+
+        threads = [threading.Thread(target=worker, args=(k, 10.0 * k)) for k in range(4)]
+        for t in threads:
+            t.start()
+        for t in threads:
+            t.join(60)
+        for k in range(4):
+            assert isinstance(out[k], np.ndarray), out[k]
+            assert out[k].shape == (64, 64, 3) and out[k].min() < 50
+        again = r.render(mesh, mode="contour")
+        np.testing.assert_array_equal(first, again)
+
+
+def test_context_is_released_after_each_call():
+    mesh = inkedu.data.load("sphere")
+    with inkedu.InkRenderer(32, 32) as r:
+        r.render(mesh, mode="contour")
+        session = r._gl
+        assert session._bound_depth == 0
+        assert session._lock.acquire(blocking=False)
+        session._lock.release()

@@ -32,6 +32,7 @@ Every GL failure is re-raised as :class:`inkedu.BackendError`.
 
 from __future__ import annotations
 
+import contextlib
 import ctypes
 import threading
 import types
@@ -315,8 +316,50 @@ class GLSession:
         self.renderer._ink_want_depth = False
         self.renderer._ink_post_draw = None
         self._buffers: dict[int, tuple[int, int]] = {}  # id(primitive) -> (buffer id, size)
+        self._lock = threading.RLock()
+        self._bound_depth = 0
+        self.release()  # the creating thread does not keep the context
 
     # ------------------------------------------------------------------ context
+    @contextlib.contextmanager
+    def bound(self):
+        """Hold the context on the calling thread for one operation, then release it.
+
+        A GL context is current in at most one thread at a time (EGL refuses a
+        second with ``EGL_BAD_ACCESS``).  Jupyter may call a widget's draw
+        from another thread than the one that ran the cells (ipykernel's
+        comm subshells), so every public operation of :class:`InkRenderer`
+        runs inside ``bound()``: a lock serialises threads, the context is
+        made current on entry and released on exit.  Nested use is cheap.
+        """
+        with self._lock:
+            self._bound_depth += 1
+            try:
+                if self._bound_depth == 1:
+                    self.make_current()
+                yield self
+            finally:
+                self._bound_depth -= 1
+                if self._bound_depth == 0 and not self._closed:
+                    self.release()
+
+    def release(self):
+        """Make the context not current on the calling thread (pyrender's
+        ``make_uncurrent`` does nothing, so it is done here per platform)."""
+        platform = self._osr._platform if self._osr is not None else None
+        if platform is None:
+            return
+        with gl_errors_as_backend_error("releasing the context"):
+            if self.backend == "egl" and getattr(platform, "_egl_display", None) is not None:
+                from OpenGL.EGL import EGL_NO_CONTEXT, EGL_NO_SURFACE, eglMakeCurrent
+
+                eglMakeCurrent(platform._egl_display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT)
+            elif self.backend == "osmesa":
+                from OpenGL import GL
+                from OpenGL.osmesa import OSMesaMakeCurrent
+
+                OSMesaMakeCurrent(None, None, GL.GL_UNSIGNED_BYTE, 0, 0)
+
     @property
     def closed(self) -> bool:
         return self._closed
@@ -329,23 +372,29 @@ class GLSession:
 
     @property
     def gl_renderer_name(self) -> str:
-        self.make_current()
-        GL = _gl()
-        return GL.glGetString(GL.GL_RENDERER).decode("ascii", "replace")
+        with self.bound():
+            GL = _gl()
+            return GL.glGetString(GL.GL_RENDERER).decode("ascii", "replace")
 
     @property
     def samples(self) -> int:
         """Samples per pixel of the framebuffer drawn into (0 = single-sampled)."""
-        self.make_current()
-        GL = _gl()
-        r = self.renderer
-        if r._main_fb_ms is None:
-            r._configure_main_framebuffer()
-        GL.glBindFramebuffer(GL.GL_DRAW_FRAMEBUFFER, r._main_fb_ms)
-        return int(GL.glGetIntegerv(GL.GL_SAMPLES))
+        with self.bound():
+            GL = _gl()
+            r = self.renderer
+            if r._main_fb_ms is None:
+                r._configure_main_framebuffer()
+            GL.glBindFramebuffer(GL.GL_DRAW_FRAMEBUFFER, r._main_fb_ms)
+            return int(GL.glGetIntegerv(GL.GL_SAMPLES))
 
     def close(self):
         """Free every GL resource and the context (idempotent)."""
+        if self._closed:
+            return
+        with self._lock:
+            self._close_locked()
+
+    def _close_locked(self):
         if self._closed:
             return
         self._closed = True

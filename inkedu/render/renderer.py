@@ -33,6 +33,7 @@ Examples
 
 from __future__ import annotations
 
+import functools
 import math
 import os
 import time
@@ -187,6 +188,18 @@ def cache_friendly_order(positions, faces):
     inv = np.empty(len(v), dtype=np.int64)
     inv[perm] = np.arange(len(v))
     return perm, inv[fr]
+
+
+def _holds_context(method):
+    """Run an :class:`InkRenderer` method with its GL context bound to the calling
+    thread (made current on entry, released on exit; threads take turns)."""
+
+    @functools.wraps(method)
+    def wrapper(self, *args, **kwargs):
+        with self._session().bound():
+            return method(self, *args, **kwargs)
+
+    return wrapper
 
 
 def _check_choice(name, value, choices):
@@ -464,6 +477,7 @@ class InkRenderer:
                       scale=shading.scale_length(positions), smooth=smooth, perm=perm,
                       normals=np.asarray(normals, dtype=np.float64))
 
+    @_holds_context
     def prepare(self, mesh, mode: str = "radial", smooth: int = 1, curvature=None):
         """Upload a mesh (and compute its curvature) ahead of the first frame.
 
@@ -603,6 +617,7 @@ class InkRenderer:
         return r1, r2
 
     # ------------------------------------------------------------------ render
+    @_holds_context
     def render(self, mesh, mode: str = "radial", camera=None, ramp=None, return_depth: bool = False,
                **style):
         """Render ``mesh`` in ink.
@@ -862,6 +877,7 @@ class InkRenderer:
         return shading.per_view(e.positions, f.normals, f.dir_max, f.dir_min, f.k_max, f.k_min,
                                 f.dcurv, f.feature_size, cam_pos)
 
+    @_holds_context
     def per_view(self, mesh, camera=None, smooth: int = 1, curvature=None) -> shading.PerView:
         """The NumPy per-view fields this renderer would use for ``mesh`` and ``camera``."""
         tm = self._as_trimesh(mesh)
@@ -870,6 +886,7 @@ class InkRenderer:
         return self._cpu_per_view(e, cam.position, True)
 
     # ------------------------------------------------------------------ plain pyrender
+    @_holds_context
     def render_plain(self, mesh, camera=None, return_depth: bool = False):
         """The same mesh through pyrender's default (PBR) shader, for comparison/benchmarks.
 
