@@ -513,9 +513,8 @@ def fields_from_oracle(npz) -> tuple[np.ndarray, np.ndarray, CurvatureFields]:
 def vertex_normals(vertices, faces) -> np.ndarray:
     """Unit vertex normals with Max's (1999) weights, as trimesh2/rtsc compute them.
 
-    Each face's unnormalised cross-product normal is added to each corner,
-    divided by the product of the squared lengths of the two edges meeting
-    there; then normalised. Vertices in no face get (0, 0, 1).
+    The one implementation lives in :func:`inkedu.curvature.frames.vertex_normals`;
+    this name is kept for the renderer's no-curvature modes (toon, contour).
 
     Parameters
     ----------
@@ -526,22 +525,6 @@ def vertex_normals(vertices, faces) -> np.ndarray:
     -------
     (n, 3) float64
     """
-    v = np.asarray(vertices, dtype=np.float64)
-    f = np.asarray(faces, dtype=np.int64)
-    p0, p1, p2 = v[f[:, 0]], v[f[:, 1]], v[f[:, 2]]
-    a, b, c = p0 - p1, p1 - p2, p2 - p0
-    fn = np.cross(a, b)
-    la, lb, lc = (a * a).sum(1), (b * b).sum(1), (c * c).sum(1)
-    out = np.zeros_like(v)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        w0 = 1.0 / (la * lc)
-        w1 = 1.0 / (lb * la)
-        w2 = 1.0 / (lc * lb)
-    for idx, w in ((f[:, 0], w0), (f[:, 1], w1), (f[:, 2], w2)):
-        w = np.where(np.isfinite(w), w, 0.0)
-        np.add.at(out, idx, fn * w[:, None])
-    nrm = np.linalg.norm(out, axis=1, keepdims=True)
-    ok = nrm[:, 0] > 0
-    out[ok] /= nrm[ok]
-    out[~ok] = (0.0, 0.0, 1.0)
-    return out
+    from .curvature.frames import vertex_normals as _vertex_normals
+
+    return _vertex_normals(vertices, faces)

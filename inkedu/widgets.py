@@ -188,7 +188,7 @@ class InkViewer(W.VBox):
         self.max_fps = float(max_fps)
         self.render_count = 0
         self._own_renderer = renderer is None
-        self._renderer = renderer if renderer is not None else InkRenderer(width, height)
+        self._ink_renderer = renderer if renderer is not None else InkRenderer(width, height)
         self._last = None
         self._last_ms = float("nan")
         self._dirty = True
@@ -316,19 +316,19 @@ class InkViewer(W.VBox):
         kw.update({k: s.value for k, s in self.controls.items()})
         if self.mode.value in _CURVATURE_MODES:
             # the slider scales the renderer's automatic (percentile) gain: 1 = auto
-            auto = self._renderer.prepare(self.mesh, self.mode.value, smooth=kw.get("smooth", 1))
+            auto = self._ink_renderer.prepare(self.mesh, self.mode.value, smooth=kw.get("smooth", 1))
             kw["gain"] = self.gain.value * auto
         return kw
 
     def _render(self):
         args = self.render_args()
         t0 = time.perf_counter()
-        img = self._renderer.render(self.mesh, **args)
+        img = self._ink_renderer.render(self.mesh, **args)
         dt = time.perf_counter() - t0
         self._last = np.ascontiguousarray(img)
         self._dirty = False
         self.render_count += 1
-        gl_ms = getattr(self._renderer, "last_frame_ms", None)
+        gl_ms = getattr(self._ink_renderer, "last_frame_ms", None)
         self._last_ms = float(gl_ms) if gl_ms is not None else dt * 1000.0
         wait = max(dt, 1.0 / self.max_fps)
         self._next_allowed = time.perf_counter() + wait
@@ -428,9 +428,9 @@ class InkViewer(W.VBox):
         if self._timer is not None:
             self._timer.cancel()
             self._timer = None
-        if self._own_renderer and self._renderer is not None:
-            self._renderer.close()
-        self._renderer = None
+        if self._own_renderer and self._ink_renderer is not None:
+            self._ink_renderer.close()
+        self._ink_renderer = None
         for w in [self.view, *self._all_controls(), self.ramp_preview, self.fps]:
             w.close()
         super().close()

@@ -243,7 +243,7 @@ def test_viewer_owns_and_releases_its_renderer(mesh):
     v = InkViewer(mesh, width=48, height=32)
     assert v.frame().shape == (32, 48, 3)
     v.close()
-    assert v._renderer is None
+    assert v._ink_renderer is None
 
 
 def test_euler_explorer():
