@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-import inkedu  # noqa: F401  (chooses the GL backend before anything imports OpenGL)
+import inkedu  # noqa: F401  (cheap: the GL backend is chosen when the first renderer is made)
 from inkedu.data import shared_dir
 
 ROOT = Path(__file__).resolve().parents[1]
