@@ -332,17 +332,34 @@ class InkViewer(W.VBox):
         self._last_ms = float(gl_ms) if gl_ms is not None else dt * 1000.0
         wait = max(dt, 1.0 / self.max_fps)
         self._next_allowed = time.perf_counter() + wait
-        self.ramp_preview.value = png_bytes(_ramp_preview(args["ramp"].image()))
+        self._update_ramp_preview(args["ramp"])
         self._update_fps()
         return self._last
 
-    def _update_fps(self):
+    def _update_ramp_preview(self, ramp):
+        """Re-encode and send the ramp preview only when the ramp image changed."""
+        img = np.ascontiguousarray(ramp.image())
+        key = (img.shape, hash(img.tobytes()))
+        if key != getattr(self, "_preview_key", None):
+            self._preview_key = key
+            self.ramp_preview.value = png_bytes(_ramp_preview(img))
+
+    def _update_fps(self, min_interval_s: float = 0.5):
+        """Refresh the frame-rate label. Timing-only changes are sent at most every
+        ``min_interval_s`` (each update is a message to the browser, which would
+        steal frame time); a change of mode or mesh shows at once."""
+        suffix = f" · {len(self.mesh.faces):,} triangles · {self.mode.value}"
+        now = time.perf_counter()
+        if (suffix == getattr(self, "_fps_suffix", None)
+                and now - getattr(self, "_fps_shown_at", -1e9) < min_interval_s):
+            return
+        self._fps_suffix, self._fps_shown_at = suffix, now
         ms = self._last_ms
         text = f"render {ms:.1f} ms ({1000.0 / ms:.0f} fps possible)" if ms > 0 else "render —"
         shown = self.view.get_stats()  # frames the browser confirmed (jupyter_rfb)
         if shown["confirmed_frames"] > 1:
             text += f" · shown {shown['fps']:.1f} fps"
-        self.fps.value = text + f" · {len(self.mesh.faces):,} triangles · {self.mode.value}"
+        self.fps.value = text + suffix
 
     def _draw(self):
         """Called by jupyter_rfb when the browser is ready for a frame."""

@@ -259,3 +259,14 @@ def test_euler_explorer():
     assert e.kr == pytest.approx(euler_kr(1.0, -0.5, math.radians(35.0)))
     assert e.plot.value != plot0 and _png_size(e.plot.value)[0] > 100
     assert "k_r" in e.label.value
+
+
+def test_orbiting_does_not_resend_the_ramp_preview(viewer):
+    viewer.frame()
+    preview = viewer.ramp_preview.value
+    viewer.azimuth.value = viewer.azimuth.value + 25
+    viewer.frame()
+    assert viewer.ramp_preview.value is preview  # same ramp: nothing re-encoded or sent
+    viewer.stroke_width.value = min(viewer.stroke_width.max, viewer.stroke_width.value + 0.2)
+    viewer.frame()
+    assert viewer.ramp_preview.value != preview
