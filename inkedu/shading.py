@@ -89,13 +89,15 @@ VALUE_POWER = {"radial": 2, "mean": 1, "gaussian": 2, "max": 1, "min": 1}
 #: 60–92 reaches the real features. It was chosen with ``bench/look.py``; ``dead_zone``, ``fade`` are in units of the normalised value
 #: ``|gain·value|`` (see :func:`map_value`); ``floor`` is the least scale-free
 #: magnitude ``P`` may take, so that a uniformly curved shape (a sphere, k R = 1)
-#: does not count as a feature.
+#: does not count as a feature; ``contrast`` makes ``P`` at least that many
+#: times the median inked magnitude, so a surface whose curvature hardly varies
+#: (a torus tube in "max" mode) is not a feature either (see :func:`auto_gain`).
 MODE_DEFAULTS = {
-    "radial": dict(sign=+1.0, percentile=60.0, dead_zone=0.35, fade=0.5, floor=4.0),
-    "mean": dict(sign=-1.0, percentile=80.0, dead_zone=0.30, fade=0.5, floor=3.0),
-    "gaussian": dict(sign=-1.0, percentile=80.0, dead_zone=0.30, fade=0.5, floor=9.0),
-    "max": dict(sign=+1.0, percentile=92.0, dead_zone=0.30, fade=0.5, floor=3.0),
-    "min": dict(sign=-1.0, percentile=80.0, dead_zone=0.30, fade=0.5, floor=3.0),
+    "radial": dict(sign=+1.0, percentile=60.0, dead_zone=0.35, fade=0.5, floor=4.0, contrast=0.0),
+    "mean": dict(sign=-1.0, percentile=80.0, dead_zone=0.30, fade=0.5, floor=3.0, contrast=2.0),
+    "gaussian": dict(sign=-1.0, percentile=80.0, dead_zone=0.30, fade=0.5, floor=9.0, contrast=2.0),
+    "max": dict(sign=+1.0, percentile=92.0, dead_zone=0.30, fade=0.5, floor=3.0, contrast=2.0),
+    "min": dict(sign=-1.0, percentile=80.0, dead_zone=0.30, fade=0.5, floor=3.0, contrast=2.0),
 }
 
 
@@ -301,7 +303,8 @@ def map_value(value, gain: float, offset: float = 1.0, dead_zone: float = 0.0,
     return 1.0 + (t - 1.0) * w
 
 
-def auto_gain(values, sign: float = 1.0, percentile: float = 95.0, floor: float = 0.0) -> float:
+def auto_gain(values, sign: float = 1.0, percentile: float = 95.0, floor: float = 0.0,
+              contrast: float = 0.0) -> float:
     """A gain that sends the ``percentile``-th strongest inked value to solid ink.
 
     Parameters
@@ -314,12 +317,28 @@ def auto_gain(values, sign: float = 1.0, percentile: float = 95.0, floor: float 
     percentile : float in (0, 100)
     floor : float >= 0
         Smallest allowed ``P``; keeps uniform curvature from becoming ink.
+    contrast : float >= 0
+        ``P`` is at least ``contrast`` times the median inked magnitude.
+        Features are values that stand out from the rest: on a surface whose
+        curvature hardly varies (the tube of a torus in "max" mode) nothing
+        stands out, so it stays paper instead of going solid black.  On
+        real meshes the view-independent modes' percentiles are 2-9 times
+        their median, so ``contrast=2`` (their default in
+        :data:`MODE_DEFAULTS`) hardly bites; radial mode does not use it.
 
     Returns
     -------
     float
-        ``-sign / max(P, floor)``, ``P`` the percentile of ``|values|`` on the
-        inked side (1 if that side is empty).
+        ``-sign / max(P, floor, contrast·median)``, ``P`` the percentile of
+        ``|values|`` on the inked side (1 if that side is empty).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> auto_gain(np.array([-3.0, 1.0, 2.0, 4.0]), sign=+1, percentile=50)
+    -0.5
+    >>> auto_gain(np.full(50, 6.0), sign=+1, percentile=90, contrast=2.0)  # uniform: P = 2 x 6
+    -0.08333333333333333
     """
     v = np.asarray(values, dtype=np.float64).ravel()
     v = v[np.isfinite(v)]
@@ -327,7 +346,8 @@ def auto_gain(values, sign: float = 1.0, percentile: float = 95.0, floor: float 
     if side.size == 0:
         P = 1.0
     else:
-        P = float(np.percentile(np.abs(side), percentile))
+        mag = np.abs(side)
+        P = max(float(np.percentile(mag, percentile)), float(contrast) * float(np.median(mag)))
     P = max(P, float(floor), 1e-12)
     return -float(sign) / P
 

@@ -125,6 +125,33 @@ def test_sphere_in_mean_mode_has_a_uniform_interior(r, sphere):
     assert p2.std() < 0.5
 
 
+def test_uniform_curvature_is_not_a_feature(r, torus):
+    """The torus tube has k_max = 1/r everywhere: nothing stands out, so "max" mode
+    leaves the interior paper (contrast bound of the automatic gain), while
+    "gaussian" inks the saddle-shaped inner half (K < 0) and not the outer one."""
+    cam = inkedu.orbit(torus, azimuth=20, elevation=35)
+    img, depth = r.render(torus, mode="max", camera=cam, return_depth=True)
+    interior = ndimage.binary_erosion(depth > 0, iterations=6)
+    assert (grey(img)[interior] < 128).mean() < 0.02
+    g, depth = r.render(torus, mode="gaussian", camera=cam, passes="pass2", return_depth=True)
+    pts = _surface_points(depth, cam)
+    rho = np.hypot(pts[:, 0], pts[:, 1])
+    dark = grey(g)[depth > 0] < 128
+    assert dark[rho < 2.6].mean() > 0.15 and dark[rho > 3.4].mean() < 0.01
+
+
+def _surface_points(depth, cam):
+    """World positions of the pixels with depth > 0 (linear depth along -z)."""
+    h, w = depth.shape
+    ys, xs = np.nonzero(depth > 0)
+    z = depth[ys, xs]
+    t = np.tan(0.5 * cam.yfov)
+    x_cam = (2 * (xs + 0.5) / w - 1) * t * (w / h) * z
+    y_cam = (1 - 2 * (ys + 0.5) / h) * t * z
+    p = np.stack([x_cam, y_cam, -z, np.ones_like(z)], 1) @ np.asarray(cam.pose).T
+    return p[:, :3]
+
+
 def test_toon_nearest_gives_at_most_n_tones_and_linear_more(r, sphere):
     for n in (2, 3, 5):
         img, depth = r.render(sphere, mode="toon", tones=n, filter="nearest", return_depth=True)

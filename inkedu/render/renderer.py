@@ -516,7 +516,7 @@ class InkRenderer:
         if g is None:
             d = shading.MODE_DEFAULTS[mode]
             g = shading.auto_gain(self._mode_values(e, mode), sign=d["sign"], percentile=percentile,
-                                  floor=d["floor"])
+                                  floor=d["floor"], contrast=d.get("contrast", 0.0))
             e.gains[key] = g
         return g
 
