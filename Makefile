@@ -43,7 +43,7 @@ test: sysdeps-gl sysdeps-browser $(STAMP)
 	if [ $$rc -eq 5 ]; then echo "make test: pytest collected no tests"; exit 0; fi; exit $$rc
 
 lab: sysdeps-gl $(STAMP)
-	$(VENV)/bin/jupyter lab notebooks/
+	$(VENV)/bin/jupyter lab notebooks/ $$([ "$$(id -u)" -eq 0 ] && echo --allow-root)
 
 bench: sysdeps-gl $(STAMP)
 	$(PY) -m pip install -q -e ".[test,bench]"
