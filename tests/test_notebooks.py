@@ -19,7 +19,7 @@ from pathlib import Path
 
 import pytest
 
-nbformat = pytest.importorskip("nbformat")
+import nbformat
 
 ROOT = Path(__file__).resolve().parents[1]
 NB_DIR = ROOT / "notebooks"
@@ -117,10 +117,17 @@ def test_notebook_executes(path, tmp_path, monkeypatch):
 @pytest.mark.notebooks
 @pytest.mark.gl
 @pytest.mark.slow
-def test_series_within_budget():
-    """The whole series in at most INKEDU_NB_BUDGET_S seconds (3 minutes in CI)."""
-    if len(_TIMES) != len(NOTEBOOKS):
-        pytest.skip("runs after all notebooks executed in this session")
+def test_series_within_budget(tmp_path, monkeypatch):
+    """The whole series in at most INKEDU_NB_BUDGET_S seconds (3 minutes in CI).
+
+    Uses the times of the notebooks already executed in this session and
+    executes the others now (when this test is run on its own)."""
+    for k, v in FAST_ENV.items():
+        monkeypatch.setenv(k, v)
+    monkeypatch.setenv("INKEDU_NB_OUT", str(tmp_path))
+    for path in NOTEBOOKS:
+        if path.name not in _TIMES:
+            _TIMES[path.name] = _execute(path)[1]
     total = sum(_TIMES.values())
     print("notebook times:", {k: round(v, 1) for k, v in _TIMES.items()}, f"total {total:.1f} s")
     assert total <= BUDGET_S, f"the series took {total:.0f} s > {BUDGET_S:.0f} s"

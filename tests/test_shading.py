@@ -48,8 +48,8 @@ def test_oracle_frame_swap_keeps_the_invariants(shared):
 
 
 def test_per_view_agrees_with_the_curvature_module(shared):
-    curvature = pytest.importorskip("inkedu.curvature")
     import inkedu
+    from inkedu import curvature
 
     m = inkedu.load_mesh(shared / "meshes" / "spot_tri_5k.obj")
     c = curvature.compute(m)
