@@ -153,6 +153,16 @@ class InkShaderProgram:
     def _unbind(self):
         _gl().glUseProgram(0)
 
+    # public names for inkedu's own code; the underscored ones are the protocol
+    # pyrender's forward pass calls
+    def bind(self):
+        """Use this program for the following draws."""
+        self._bind()
+
+    def unbind(self):
+        """Stop using any program."""
+        self._unbind()
+
     def delete(self):
         if self._program_id is not None:
             GL = _gl()

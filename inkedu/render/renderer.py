@@ -812,7 +812,7 @@ class InkRenderer:
         from .pyrender_adapter import gl_errors_as_backend_error
 
         with gl_errors_as_backend_error("setting shader uniforms"):
-            prog._bind()
+            prog.bind()
             prog.set_uniform("ramp1", _TEX_UNIT_1)
             prog.set_uniform("ramp2", _TEX_UNIT_2)
             prog.set_uniform("value_scale", float(vscale))
@@ -832,7 +832,7 @@ class InkRenderer:
             prog.set_uniform("line_color", r1.ink_rgb if s["line_color"] is None else s["line_color"])
             prog.set_uniform("line_width", float(s["line_width"]))
             prog.set_uniform("min_stroke_px", float(s["min_stroke_px"]))
-            prog._unbind()
+            prog.unbind()
             session.bind_texture(_TEX_UNIT_1, tex1)
             session.bind_texture(_TEX_UNIT_2, tex2)
 
@@ -847,7 +847,7 @@ class InkRenderer:
             prim = e.pmesh.primitives[0]
 
             def post():
-                hull._bind()
+                hull.bind()
                 hull.set_uniform("M", np.eye(4))
                 hull.set_uniform("V", V)
                 hull.set_uniform("P", P)
