@@ -37,7 +37,8 @@ _LAZY = {
     "Camera": "inkedu.camera",
 }
 _SUBMODULES = {
-    "curvature", "data", "mesh", "ramp", "shading", "camera", "render",
+    "curvature", "data", "mesh", "shapes", "ramp", "shading", "camera", "render",
+    "benchmark", "teaching",
     "figures", "widgets", "cli", "errors",
 }
 
