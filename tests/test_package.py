@@ -36,8 +36,13 @@ def test_error_family():
     assert issubclass(inkedu.BackendError, RuntimeError)
 
 
-@pytest.mark.parametrize("module", ["inkedu.mesh", "inkedu.data", "inkedu.shapes"])
+DOCUMENTED = ["inkedu.mesh", "inkedu.data", "inkedu.shapes", "inkedu.ramp", "inkedu.shading",
+              "inkedu.camera", "inkedu.curvature", "inkedu.curvature.frames", "inkedu.render.backend",
+              "inkedu.render.renderer", "inkedu.figures", "inkedu.cli", "inkedu.benchmark"]
+
+
+@pytest.mark.parametrize("module", DOCUMENTED)
 def test_docstring_examples_run(module):
     mod = importlib.import_module(module)
-    result = doctest.testmod(mod, optionflags=doctest.NORMALIZE_WHITESPACE)
+    result = doctest.testmod(mod, optionflags=doctest.NORMALIZE_WHITESPACE | doctest.ELLIPSIS)
     assert result.attempted > 0 and result.failed == 0
