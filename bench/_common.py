@@ -15,10 +15,7 @@ if str(ROOT) not in sys.path:
 import inkedu  # noqa: E402  (chooses the GL backend before OpenGL loads)
 
 
-def shared_dir() -> Path | None:
-    """``../shared`` next to the checkout, if present."""
-    p = ROOT.parent / "shared"
-    return p if p.is_dir() else None
+from inkedu.data import shared_dir  # noqa: E402  (``../shared`` beside the checkout, or None)
 
 
 def shared_mesh(name: str):
