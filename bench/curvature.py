@@ -50,8 +50,10 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from inkedu import curvature  # noqa: E402
+from inkedu.data import shared_dir  # noqa: E402
+from inkedu.shapes import uv_grid_faces  # noqa: E402
 
-SHARED = ROOT.parent / "shared"
+SHARED = shared_dir() or ROOT.parent / "shared"
 KOALA = SHARED / "meshes" / "koala_100k.obj"
 TRIMESH_SUBSAMPLE = 20_000
 
@@ -69,13 +71,7 @@ def bumpy_torus(n_faces, R=3.0, r=1.0, amp=0.05):
     rr = r + disp
     V = np.stack([(R + rr * np.cos(W)) * np.cos(U), (R + rr * np.cos(W)) * np.sin(U),
                   rr * np.sin(W)], -1).reshape(-1, 3)
-    i, j = np.meshgrid(np.arange(nu), np.arange(nv), indexing="ij")
-    a = i * nv + j
-    b = ((i + 1) % nu) * nv + j
-    c = ((i + 1) % nu) * nv + (j + 1) % nv
-    d = i * nv + (j + 1) % nv
-    F = np.concatenate([np.stack([a, b, c], -1).reshape(-1, 3),
-                        np.stack([a, c, d], -1).reshape(-1, 3)])
+    F = uv_grid_faces(nu, nv, wrap_u=True, wrap_v=True)
     return V, F
 
 

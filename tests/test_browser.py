@@ -32,28 +32,16 @@ from pathlib import Path
 
 import pytest
 
-try:
-    from browser_support import (
-        ARTIFACTS,
-        REPO,
-        LabNotebook,
-        chromium,
-        image_difference,
-        jupyterlab_server,
-        require_browser_stack,
-        write_report,
-    )
-except ImportError:  # tests/ is a package (rootdir on sys.path instead)
-    from tests.browser_support import (
-        ARTIFACTS,
-        REPO,
-        LabNotebook,
-        chromium,
-        image_difference,
-        jupyterlab_server,
-        require_browser_stack,
-        write_report,
-    )
+from browser_support import (  # tests/ is on sys.path (pytest's rootdir-relative import mode)
+    ARTIFACTS,
+    REPO,
+    LabNotebook,
+    chromium,
+    image_difference,
+    jupyterlab_server,
+    require_browser_stack,
+    write_report,
+)
 
 pytestmark = pytest.mark.browser
 

@@ -25,7 +25,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from inkedu import curvature
+from inkedu import curvature, shapes
 
 
 # ---------------------------------------------------------------- meshes
@@ -51,18 +51,8 @@ def latlong_ellipsoid(a, b, c, nlon=100, nlat=50):
 
 
 def torus_grid(R, r, nu=100, nv=50):
-    u = 2 * np.pi * np.arange(nu) / nu
-    v = 2 * np.pi * np.arange(nv) / nv
-    U, W = np.meshgrid(u, v, indexing="ij")
-    V = np.stack([(R + r * np.cos(W)) * np.cos(U), (R + r * np.cos(W)) * np.sin(U),
-                  r * np.sin(W)], -1).reshape(-1, 3)
-    i, j = np.meshgrid(np.arange(nu), np.arange(nv), indexing="ij")
-    a = i * nv + j
-    b = ((i + 1) % nu) * nv + j
-    c = ((i + 1) % nu) * nv + (j + 1) % nv
-    d = i * nv + (j + 1) % nv
-    F = np.concatenate([np.stack([a, b, c], -1).reshape(-1, 3),
-                        np.stack([a, c, d], -1).reshape(-1, 3)])
+    """The oracle's torus grid: ``inkedu.shapes.torus``, positions rounded to float32."""
+    V, F = shapes.torus(R=R, r=r, n_major=nu, n_minor=nv)
     return V.astype(np.float32).astype(np.float64), F
 
 
