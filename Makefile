@@ -10,11 +10,12 @@ PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.inkedu-installed
 PYTEST_ARGS ?=
 
-.PHONY: demo test lab bench sysdeps-gl sysdeps-browser venv data clean help
+.PHONY: demo test lint lab bench sysdeps-gl sysdeps-browser venv data clean help
 
 help:
 	@echo "make demo    render a bundled mesh in every mode -> out/demo_compare.png"
-	@echo "make test    run all tests (installs what they need)"
+	@echo "make test    run all tests (installs what they need), after make lint"
+	@echo "make lint    ruff check of the package, tests, benchmarks, tools and notebooks"
 	@echo "make lab     open JupyterLab on notebooks/"
 	@echo "make bench   curvature and renderer benchmarks (ratios against peers)"
 
@@ -38,7 +39,10 @@ demo: sysdeps-gl $(STAMP)
 	$(PY) -m inkedu render rock --mode radial --size 768 --force -o out/demo.png
 	$(PY) -m inkedu compare rock vase --modes all --force -o out/demo_compare.png
 
-test: sysdeps-gl sysdeps-browser $(STAMP)
+lint: $(STAMP)
+	$(VENV)/bin/ruff check inkedu tests bench tools data
+
+test: sysdeps-gl sysdeps-browser $(STAMP) lint
 	@$(PY) -m pytest $(PYTEST_ARGS); rc=$$?; \
 	if [ $$rc -eq 5 ]; then echo "make test: pytest collected no tests"; exit 0; fi; exit $$rc
 

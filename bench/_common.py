@@ -13,8 +13,6 @@ if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
 
 import inkedu  # noqa: E402  (chooses the GL backend before OpenGL loads)
-
-
 from inkedu.data import shared_dir  # noqa: E402  (``../shared`` beside the checkout, or None)
 
 

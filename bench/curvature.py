@@ -111,8 +111,8 @@ def time_igl(V, F, repeat):
 
 def time_trimesh(V, F, repeat, subsample):
     try:
-        import trimesh
         import rtree  # noqa: F401  (trimesh's ball query needs it)
+        import trimesh
     except ImportError:
         return None, False
     h = float(np.mean(np.linalg.norm(V[F[:, 1]] - V[F[:, 0]], axis=1)))
@@ -126,7 +126,7 @@ def time_trimesh(V, F, repeat, subsample):
     def build():
         mesh = trimesh.Trimesh(V, F, process=False)
         t = time.perf_counter()
-        mesh.face_adjacency_tree
+        _ = mesh.face_adjacency_tree
         return mesh, time.perf_counter() - t
 
     mesh, t_tree = build()
@@ -157,7 +157,7 @@ def peak_rss_fresh(n_faces):
         "r0 = hwm()\n"
         "curvature.compute((V, F), cache=False, progress=False)\n"
         "print(r0, hwm())\n"
-    ) % (str(ROOT), str(Path(__file__).resolve().parent), n_faces)
+    ) % (str(ROOT), str(Path(__file__).resolve().parent), n_faces)  # noqa: UP031
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          env={**os.environ, "PYTHONPATH": str(ROOT)})
     if out.returncode != 0 or not out.stdout.strip():
@@ -201,7 +201,7 @@ def main(argv=None):
             cam = V.mean(0) + 3 * np.linalg.norm(V - V.mean(0), axis=1).max() * np.array(
                 [0.3, 0.4, 0.866])
             c.per_view(cam)
-            t_view = median_time(lambda: c.per_view(cam), 51)
+            t_view = median_time(lambda c=c, cam=cam: c.per_view(cam), 51)
         print(f"  done {name}", flush=True)
 
     def fmt(t):

@@ -33,16 +33,15 @@ import argparse
 import sys
 
 import numpy as np
-from scipy import ndimage
-
 from _common import inkedu, load_average, shared_dir
+from scipy import ndimage
 
 DARK = 128
 SMALL_BLOB = 10
 DEFAULT_MESHES = ("spot_tri_5k.obj", "blub_14k.obj", "wingnut_6k.obj", "hammer_60k.obj",
                   "nefertiti_lowres_70k.obj", "koala_100k.obj", "penguin_hr_27k.obj",
                   "boot_40k.obj", "goathead_5.5k.obj")
-MODES = ("contour", "radial", "mean", "gaussian", "max", "min")
+MODES = ("contour", *inkedu.modes.CURVATURE_NAMES)
 
 
 def grey(img):
@@ -80,7 +79,7 @@ def speckle(img, mask=None):
 def sc_pixels(renderer, mesh, camera):
     """rtsc suggestive-contour pixels (raw curvature), 1 px lines on blank paper."""
     blank = inkedu.InkRamp(stroke_width=0.0, softness=0.0)
-    img = renderer.render(mesh, mode="radial", camera=camera, ramp=blank, ramp2=blank,
+    img = renderer.render(mesh, mode="radial", camera=camera, ramp1=blank, ramp2=blank,
                           suggestive=True, line_width=1.0, smooth=0, line_color=0.0)
     return grey(img) < DARK
 
@@ -104,7 +103,7 @@ def measure(renderer, mesh, mode, camera, **style):
     mask = depth > 0
     out = dict(contour=contour_coverage(img, mask), speckle=speckle(img, mask),
                ink=float((grey(img)[mask] < DARK).mean()) if mask.any() else float("nan"))
-    if mode in ("radial", "mean", "gaussian", "max", "min"):
+    if inkedu.modes.get(mode).needs_curvature:
         sc = sc_pixels(renderer, mesh, camera)
         out["sc2px"] = sc_near_ink(img, sc, mask)
         out["sc2px_in"] = sc_near_ink(img, sc, mask, inside=3)

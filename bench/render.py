@@ -13,6 +13,7 @@ generated ``rock_150k`` (150K). Run::
 
     python bench/render.py                  # 512² and 1024², AA off, 30 frames
     python bench/render.py --sizes 512 --frames 15 --aa
+    python bench/render.py --sizes 512 --styles line wash --modes radial mean
     python bench/render.py --json out.json
 
 Targets (2-core CPU, Mesa llvmpipe, 512², AA off): radial >= 40 fps at 100K
@@ -30,8 +31,9 @@ import sys
 
 from _common import inkedu, load_average, median, shared_mesh, timed
 
-MODES = ("toon", "contour", "radial", "mean", "gaussian", "max", "min")
-VIEW_INDEPENDENT = ("mean", "gaussian", "max", "min")
+MODES = inkedu.modes.NAMES
+VIEW_INDEPENDENT = tuple(n for n in MODES if inkedu.modes.get(n).needs_curvature
+                         and not inkedu.modes.get(n).view_dependent)
 
 
 def meshes(names):
@@ -48,10 +50,10 @@ def meshes(names):
     return out
 
 
-def _mode_style(m, style):
+def _mode_style(m, overrides):
     """'radial+outline' = radial with outline_px=1.5; 'radial+sc' = with the suggestive overlay."""
     base, _, extra = m.partition("+")
-    st = dict(style)
+    st = dict(overrides)
     if extra == "outline":
         st["outline_px"] = 1.5
     elif extra == "sc":
@@ -61,21 +63,23 @@ def _mode_style(m, style):
     return base, st
 
 
-def bench_one(renderer, mesh, frames, warmup, modes, **style):
-    times = {m: [] for m in modes}
+def bench_one(renderer, mesh, frames, warmup, modes, styles=("line",), **overrides):
+    """Median ms per frame for every (mode, style) and for plain pyrender, interleaved per camera."""
+    keys = [(m, st) for st in styles for m in modes]
+    times = {k: [] for k in keys}
     times["plain"] = []
-    for m in modes:  # upload + curvature + auto gains outside the timing
-        base, st = _mode_style(m, style)
-        renderer.render(mesh, mode=base, camera=inkedu.orbit(mesh), **st)
+    for m, st in keys:  # upload + curvature + auto gains outside the timing
+        base, kw = _mode_style(m, overrides)
+        renderer.render(mesh, mode=base, camera=inkedu.orbit(mesh), style=st, **kw)
     renderer.render_plain(mesh, camera=inkedu.orbit(mesh))
     for i in range(warmup + frames):
         cam = inkedu.orbit(mesh, azimuth=360.0 * i / max(frames, 1), elevation=15.0)
-        for m in modes:
-            base, st = _mode_style(m, style)
-            ms, _ = timed(lambda: renderer.render(mesh, mode=base, camera=cam, **st))
+        for m, st in keys:
+            base, kw = _mode_style(m, overrides)
+            ms, _ = timed(lambda b=base, s=st, k=kw, c=cam: renderer.render(mesh, mode=b, camera=c, style=s, **k))
             if i >= warmup:
-                times[m].append(ms)
-        ms, _ = timed(lambda: renderer.render_plain(mesh, camera=cam))
+                times[(m, st)].append(ms)
+        ms, _ = timed(lambda c=cam: renderer.render_plain(mesh, camera=c))
         if i >= warmup:
             times["plain"].append(ms)
     return {k: median(v) for k, v in times.items()}
@@ -90,6 +94,7 @@ def main(argv=None):
     ap.add_argument("--aa", action="store_true", help="4x MSAA (default off)")
     ap.add_argument("--modes", nargs="+", default=list(MODES),
                     help="modes; 'radial+sc' adds the suggestive overlay, 'radial+outline' the outline pass")
+    ap.add_argument("--styles", nargs="+", default=["line"], help="InkStyle presets (default: line)")
     ap.add_argument("--per-view", default="gpu", choices=("gpu", "cpu"))
     ap.add_argument("--json", help="also write the results here")
     a = ap.parse_args(argv)
@@ -102,21 +107,26 @@ def main(argv=None):
                 if not rows:
                     print(f"# GL renderer: {r.gl_renderer} ({r.backend}), AA {'on' if a.aa else 'off'}, "
                           f"per_view={a.per_view}, {a.frames} frames after {a.warmup} warm-up")
-                    print(f"{'mesh':<11} {'faces':>7} {'size':>5} {'mode':<14} {'ms':>8} {'fps':>7} {'x plain':>8}")
-                res = bench_one(r, mesh, a.frames, a.warmup, a.modes, per_view=a.per_view)
+                    print(f"{'mesh':<11} {'faces':>7} {'size':>5} {'style':<7} {'mode':<14} {'ms':>8} {'fps':>7} "
+                          f"{'x plain':>8} {'x line':>7}")
+                res = bench_one(r, mesh, a.frames, a.warmup, a.modes, a.styles, per_view=a.per_view)
             plain = res["plain"]
-            for m in list(a.modes) + ["plain"]:
-                ms = res[m]
-                row = dict(mesh=name, faces=int(len(mesh.faces)), size=size, mode=m, ms=ms,
-                           fps=1000.0 / ms, ratio=ms / plain)
+            for key in [(m, st) for st in a.styles for m in a.modes] + ["plain"]:
+                m, st = key if key != "plain" else ("plain", "-")
+                ms = res[key]
+                line_ms = res.get((m, "line"))
+                row = dict(mesh=name, faces=int(len(mesh.faces)), size=size, style=st, mode=m, ms=ms,
+                           fps=1000.0 / ms, ratio=ms / plain, vs_line=(ms / line_ms) if line_ms else None)
                 rows.append(row)
-                print(f"{name:<11} {row['faces']:>7} {size:>5} {m:<14} {ms:8.1f} {row['fps']:7.1f} {row['ratio']:8.2f}")
+                vs = f"{row['vs_line']:7.2f}" if row["vs_line"] is not None else f"{'':7}"
+                print(f"{name:<11} {row['faces']:>7} {size:>5} {st:<7} {m:<14} {ms:8.1f} {row['fps']:7.1f} "
+                      f"{row['ratio']:8.2f} {vs}")
             sys.stdout.flush()
     print(f"# load after: {load_average()}")
     # targets
-    def get(mesh, size, mode):
+    def get(mesh, size, mode, style="line"):
         for r_ in rows:
-            if r_["mesh"] == mesh and r_["size"] == size and r_["mode"] == mode:
+            if r_["mesh"] == mesh and r_["size"] == size and r_["mode"] == mode and r_["style"] == style:
                 return r_
         return None
 
@@ -131,10 +141,19 @@ def main(argv=None):
             worst = min(v["fps"] for v in vi)
             print(f"target view-independent >= 35 fps at 150K, 512²: worst {worst:.1f} fps "
                   f"{'OK' if worst >= 35 else 'MISSED'}")
-        ratios = [r_["ratio"] for r_ in rows if r_["size"] == 512 and r_["mode"] in MODES]
+        ratios = [r_["ratio"] for r_ in rows if r_["size"] == 512 and r_["mode"] in MODES
+                  and r_["style"] == "line"]
         if ratios:
-            print(f"target every mode <= 1.2x plain (512²): worst {max(ratios):.2f}x "
+            print(f"target every mode <= 1.2x plain (512², line): worst {max(ratios):.2f}x "
                   f"{'OK' if max(ratios) <= 1.2 else 'MISSED'}")
+        for st in a.styles:
+            if st == "line":
+                continue
+            vs = [r_["vs_line"] for r_ in rows if r_["size"] == 512 and r_["style"] == st
+                  and r_["faces"] >= 90_000 and r_["vs_line"] is not None]
+            if vs:
+                print(f"target a {st} frame <= 1.5x a line frame (512², >= 100K faces): worst {max(vs):.2f}x "
+                      f"{'OK' if max(vs) <= 1.5 else 'MISSED'}")
     if a.json:
         with open(a.json, "w") as fh:
             json.dump(rows, fh, indent=1)

@@ -8,8 +8,8 @@ kind of texture and draws interior features.
 
 The pipeline, module by module::
 
-    mesh.load_mesh ─▶ curvature.compute ─▶ Curvature.per_view ─▶ ramp.InkRamp
-        ─▶ render.InkRenderer ─▶ figures / widgets / cli
+    mesh.load_mesh ─▶ curvature.compute ─▶ Curvature.per_view
+        ─▶ modes / style.InkStyle / ramp.InkRamp ─▶ render.InkRenderer ─▶ figures / widgets / cli
 
 Importing :mod:`inkedu` is cheap: heavy modules (pyrender, matplotlib,
 ipywidgets) load on first use.  The offscreen OpenGL backend is chosen by
@@ -24,20 +24,21 @@ from .errors import BackendError, InkeduError, MeshError, ParameterError
 
 __version__ = "0.1.0"
 
-# public name -> module that defines it (loaded lazily, PEP 562)
+# public name -> (module that defines it, its name there), loaded lazily (PEP 562)
 _LAZY = {
-    "load_mesh": "inkedu.mesh",
-    "MeshReport": "inkedu.mesh",
-    "InkRenderer": "inkedu.render.renderer",
-    "MODES": "inkedu.render.renderer",
-    "InkRamp": "inkedu.ramp",
-    "ToonRamp": "inkedu.ramp",
-    "orbit": "inkedu.camera",
-    "look_at": "inkedu.camera",
-    "Camera": "inkedu.camera",
+    "load_mesh": ("inkedu.mesh", "load_mesh"),
+    "MeshReport": ("inkedu.mesh", "MeshReport"),
+    "InkRenderer": ("inkedu.render.renderer", "InkRenderer"),
+    "InkStyle": ("inkedu.style", "InkStyle"),
+    "MODES": ("inkedu.modes", "NAMES"),
+    "InkRamp": ("inkedu.ramp", "InkRamp"),
+    "ToonRamp": ("inkedu.ramp", "ToonRamp"),
+    "orbit": ("inkedu.camera", "orbit"),
+    "look_at": ("inkedu.camera", "look_at"),
+    "Camera": ("inkedu.camera", "Camera"),
 }
 _SUBMODULES = {
-    "curvature", "data", "mesh", "shapes", "ramp", "shading", "camera", "render",
+    "curvature", "data", "mesh", "shapes", "modes", "style", "ramp", "shading", "camera", "render",
     "benchmark", "teaching",
     "figures", "widgets", "cli", "errors",
 }
@@ -55,7 +56,8 @@ __all__ = [
 
 def __getattr__(name):
     if name in _LAZY:
-        value = getattr(importlib.import_module(_LAZY[name]), name)
+        module, attr = _LAZY[name]
+        value = getattr(importlib.import_module(module), attr)
         globals()[name] = value
         return value
     if name in _SUBMODULES:

@@ -34,7 +34,7 @@ PAPER_FPS = {("view-dependent", 100_000): 15.0, ("view-independent", 100_000): 2
 
 
 def fps_table(meshes=DEFAULT_MESHES, modes=None, size=512, frames=30, *, warmup=2, progress=None,
-              antialias=False, **style) -> list[dict]:
+              antialias=False, style=None, **overrides) -> list[dict]:
     """Time the renderer for every mesh x mode.
 
     Parameters
@@ -53,8 +53,10 @@ def fps_table(meshes=DEFAULT_MESHES, modes=None, size=512, frames=30, *, warmup=
         Progress bar (default: on).
     antialias : bool
         Open the renderer with multisampling.
-    **style
-        Style keywords of :meth:`inkedu.InkRenderer.render`.
+    style : str, InkStyle or None
+        The style of every frame (default ``"line"``).
+    **overrides
+        :class:`~inkedu.InkStyle` fields to change.
 
     Returns
     -------
@@ -62,17 +64,19 @@ def fps_table(meshes=DEFAULT_MESHES, modes=None, size=512, frames=30, *, warmup=
         One dict per (mesh, mode): ``mesh`` (label), ``vertices``,
         ``faces``, ``mode``, ``width``, ``height``, ``frames``, ``ms_median``
         and ``ms_mean`` (wall time of one ``render()`` call, read-back
-        included), ``fps`` (``1000 / ms_median``), ``gpu_ms`` (the
-        renderer's ``last_frame_ms``, median; None if unavailable).
+        included), ``fps`` (``1000 / ms_median``), ``render_ms`` (the
+        renderer's own ``last_frame_ms``, median: the ``render()`` call from
+        its first line to the read-back pixels, without the caller's overhead).
     """
-    from .figures import _check_modes, _positive_int, _size_pair, progress_bar, resolve_meshes
+    from . import modes as _modes
     from .camera import orbit
-    from .render.renderer import MODES, InkRenderer
+    from .figures import check_count, check_modes, check_size, progress_bar, resolve_meshes
+    from .render.renderer import InkRenderer
 
-    modes = list(MODES) if modes is None else _check_modes(modes)
-    frames = _positive_int(frames, "frames", maximum=100_000)
-    warmup = _positive_int(warmup, "warmup", minimum=0, maximum=1000)
-    w, h = _size_pair(size)
+    modes = list(_modes.NAMES) if modes is None else check_modes(modes)
+    frames = check_count(frames, "frames", maximum=100_000)
+    warmup = check_count(warmup, "warmup", minimum=0, maximum=1000)
+    w, h = check_size(size)
     resolved = resolve_meshes(meshes, progress=False)
     rows = []
     bar = progress_bar(len(resolved) * len(modes) * (frames + warmup), "bench",
@@ -81,25 +85,23 @@ def fps_table(meshes=DEFAULT_MESHES, modes=None, size=512, frames=30, *, warmup=
         with InkRenderer(w, h, antialias=antialias) as r:
             for mesh, label in resolved:
                 for mode in modes:
-                    wall, gpu = [], []
+                    wall, inner = [], []
                     for i in range(warmup + frames):
                         cam = orbit(mesh, azimuth=3.0 * i, elevation=20.0)
                         t0 = time.perf_counter()
-                        r.render(mesh, mode=mode, camera=cam, **style)
+                        r.render(mesh, mode=mode, camera=cam, style=style, **overrides)
                         dt = (time.perf_counter() - t0) * 1000.0
                         bar.update(1)
                         if i >= warmup:
                             wall.append(dt)
-                            ms = getattr(r, "last_frame_ms", None)
-                            if ms is not None:
-                                gpu.append(float(ms))
+                            inner.append(float(r.last_frame_ms))
                     med = statistics.median(wall)
                     rows.append({
                         "mesh": label, "vertices": int(len(mesh.vertices)), "faces": int(len(mesh.faces)),
                         "mode": mode, "width": w, "height": h, "frames": frames,
                         "ms_median": med, "ms_mean": statistics.fmean(wall),
                         "fps": 1000.0 / med if med > 0 else float("inf"),
-                        "gpu_ms": statistics.median(gpu) if gpu else None,
+                        "render_ms": statistics.median(inner),
                     })
     finally:
         bar.close()

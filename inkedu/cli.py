@@ -3,6 +3,7 @@
 ::
 
     inkedu render MESH --mode radial --size 1024 --azimuth 30 --elevation 20 -o out.png
+    inkedu render MESH --style paper --set stroke_width=0.3 -o paper.png
     inkedu compare MESH [MESH ...] --modes radial,mean,max -o fig.pdf
     inkedu breakdown MESH --mode radial -o passes.png
     inkedu ramps MESH --mode mean -o ramps.png
@@ -43,12 +44,11 @@ import os
 import sys
 from pathlib import Path
 
+from . import modes as _modes
 from .errors import InkeduError, ParameterError
 
-__all__ = ["main", "build_parser", "MODES"]
+__all__ = ["main", "build_parser"]
 
-#: The renderer's modes (the contract's names, so ``--help`` needs no GL import).
-MODES = ("toon", "contour", "radial", "mean", "gaussian", "max", "min")
 
 #: Default output of ``inkedu demo`` (used by ``make demo``).
 DEMO_OUTPUT = Path("out") / "demo_compare.png"
@@ -130,8 +130,8 @@ def _fraction(what):
 
 def _mode(text: str) -> str:
     t = text.strip().lower()
-    if t not in MODES:
-        raise argparse.ArgumentTypeError(f"unknown mode {text!r}; choose from {', '.join(MODES)}")
+    if t not in _modes.NAMES:
+        raise argparse.ArgumentTypeError(f"unknown mode {text!r}; choose from {', '.join(_modes.NAMES)}")
     return t
 
 
@@ -140,11 +140,11 @@ def _mode_list(text: str) -> list[str]:
     if not items:
         raise argparse.ArgumentTypeError("give at least one mode, e.g. radial,mean,max")
     if items == ["all"]:
-        return list(MODES)
-    bad = [s for s in items if s not in MODES]
+        return list(_modes.NAMES)
+    bad = [s for s in items if s not in _modes.NAMES]
     if bad:
         raise argparse.ArgumentTypeError(
-            f"unknown mode {bad[0]!r}; choose from {', '.join(MODES)} (or 'all')")
+            f"unknown mode {bad[0]!r}; choose from {', '.join(_modes.NAMES)} (or 'all')")
     return items
 
 
@@ -167,33 +167,37 @@ def _view(text: str):
     return tuple(vals)
 
 
-def _style_value(text: str):
-    low = text.strip().lower()
-    if low in ("true", "yes", "on"):
-        return True
-    if low in ("false", "no", "off"):
-        return False
-    if low in ("none", "null"):
-        return None
-    for cast in (int, float):
-        try:
-            return cast(text)
-        except ValueError:
-            pass
-    if "," in text:
-        try:
-            return tuple(float(p) for p in text.split(","))
-        except ValueError:
-            pass
-    return text
+def _set_item(text: str):
+    """``--set KEY=VALUE``: a style field and its value, typed by the field (InkStyle.parse_value)."""
+    from .style import InkStyle
 
-
-def _style_item(text: str):
     key, sep, value = text.partition("=")
     key = key.strip().replace("-", "_")
     if not sep or not key.isidentifier():
-        raise argparse.ArgumentTypeError(f"a style setting is KEY=VALUE, e.g. gain=2.5; got {text!r}")
-    return key, _style_value(value)
+        raise argparse.ArgumentTypeError(f"a style setting is FIELD=VALUE, e.g. gain=2.5; got {text!r}")
+    try:
+        return key, InkStyle.parse_value(key, value)
+    except ParameterError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
+
+
+def _style_name(text: str):
+    """``--style NAME``: a preset name or a style file written by InkStyle.save."""
+    from .style import InkStyle
+
+    if "=" in text:
+        raise argparse.ArgumentTypeError(
+            f"--style takes a preset name ({', '.join(InkStyle.presets())}) or a style file; "
+            f"to change one field use --set {text}")
+    if text in InkStyle.presets():
+        return text
+    if text.lower().endswith(".json"):
+        return Path(text)
+    try:
+        InkStyle.preset(text)
+    except ParameterError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
+    return text
 
 
 # --------------------------------------------------------------------------
@@ -220,10 +224,16 @@ def _output(p, default=None, what="output file"):
 def _look(p, *, modes_default="radial", single_mode=True, size_default=512):
     if single_mode:
         p.add_argument("-m", "--mode", type=_mode, default=modes_default, metavar="MODE",
-                       help=f"one of {', '.join(MODES)} (default: {modes_default})")
+                       help=f"one of {', '.join(_modes.NAMES)} (default: {modes_default})")
     p.add_argument("-s", "--size", type=_size, default=size_default, metavar="N|WxH",
                    help=f"image (panel) size in pixels (default: {size_default})")
-    g = p.add_argument_group("ink ramp (default: the renderer's ramp for the mode)")
+    st = p.add_argument_group("style (see InkStyle: every field has a default, a range and an origin)")
+    st.add_argument("--style", type=_style_name, default=None, metavar="NAME",
+                    help="a preset (paper, line, wash, ...) or a style file saved by InkStyle.save "
+                         "(default: line)")
+    st.add_argument("--set", dest="set", type=_set_item, action="append", default=[],
+                    metavar="FIELD=VALUE", help="change one style field (repeatable), e.g. --set gain=2")
+    g = p.add_argument_group("ink ramp (shortcuts for style fields)")
     g.add_argument("--filter", choices=("linear", "nearest"), default=None,
                    help="texture filter: linear = soft strokes (GL_LINEAR), nearest = hard bands")
     g.add_argument("--stroke-width", type=_fraction("--stroke-width"), default=None, metavar="W",
@@ -237,8 +247,6 @@ def _look(p, *, modes_default="radial", single_mode=True, size_default=512):
                    help="render K times larger and average down (default: 1)")
     q.add_argument("--no-antialias", dest="antialias", action="store_false",
                    help="turn multisampling off")
-    q.add_argument("--style", type=_style_item, action="append", default=[], metavar="KEY=VALUE",
-                   help="a style keyword of InkRenderer.render (repeatable), e.g. --style gain=2")
 
 
 def _orbit_args(p, *, azimuth=True):
@@ -278,9 +286,9 @@ def build_parser() -> argparse.ArgumentParser:
                        description="A paper-style comparison figure: rows = meshes (or views), "
                                    "columns = modes, captioned with mode, filter and frame time.")
     p.add_argument("mesh", metavar="MESH", nargs="+", help="mesh files or bundled names")
-    p.add_argument("--modes", type=_mode_list, default=["radial", "mean", "gaussian", "max", "min"],
+    p.add_argument("--modes", type=_mode_list, default=list(_modes.CURVATURE_NAMES),
                    metavar="M1,M2,...", help="columns, comma separated, or 'all' "
-                                             "(default: radial,mean,gaussian,max,min)")
+                                             f"(default: {','.join(_modes.CURVATURE_NAMES)})")
     _look(p, single_mode=False, size_default=384)
     p.add_argument("--view", type=_view, action="append", default=None, metavar="AZ,EL[,D]",
                    help="a camera view, repeatable: one row per view (default: 30,20)")
@@ -391,29 +399,29 @@ def _prepare_output(path: Path) -> None:
         raise CLIError(f"cannot create the folder {path.parent}: {exc.strerror or exc}") from None
 
 
-def _ramp(args):
-    """The ramp= of the renderer: only from --ramp-image (other ramp options are style keys)."""
-    ramp_image = getattr(args, "ramp_image", None)
-    if ramp_image is None:
-        return None
-    from .ramp import InkRamp
+def _style(args):
+    """The InkStyle the options describe: --style, then the shortcuts, then --set (last wins)."""
+    from .style import InkStyle
 
-    if getattr(args, "stroke_width", None) is not None or getattr(args, "softness", None) is not None:
-        raise ParameterError("--ramp-image cannot be combined with --stroke-width or --softness")
-    if not Path(ramp_image).is_file():
-        raise CLIError(f"ramp image not found: {ramp_image}")
-    return InkRamp.from_image(ramp_image, filter=getattr(args, "filter", None) or "linear")
-
-
-def _style(args) -> dict:
-    """Style keywords of InkRenderer.render from the options (--style last, it wins)."""
-    style = {}
+    name = getattr(args, "style", None)
+    if isinstance(name, Path):
+        style = InkStyle.load(name)
+    else:
+        style = InkStyle.coerce(name)
+    changes = {}
     for opt in ("filter", "stroke_width", "softness", "passes"):
         value = getattr(args, opt, None)
         if value is not None:
-            style[opt] = value
-    style.update(dict(getattr(args, "style", None) or []))
-    return style
+            changes[opt] = value
+    changes.update(dict(getattr(args, "set", None) or []))
+    ramp_image = getattr(args, "ramp_image", None)
+    if ramp_image is not None:
+        from .ramp import InkRamp
+
+        if not Path(ramp_image).is_file():
+            raise CLIError(f"ramp image not found: {ramp_image}")
+        changes["ramp1"] = InkRamp.from_image(ramp_image, filter=getattr(args, "filter", None) or "linear")
+    return style.replace(**changes)
 
 
 def _progress(args):
@@ -432,12 +440,12 @@ def _cmd_render(args) -> int:
     from . import figures
 
     out = _check_output(args.output, figures.IMAGE_FORMATS, args.force, "an image")
-    ramp = _ramp(args)
+    style = _style(args)
     mesh, _ = figures.resolve_mesh(args.mesh)
     img, _ms = figures.still(mesh, args.mode, (args.azimuth, args.elevation, args.distance)
                              if args.distance else (args.azimuth, args.elevation),
-                             size=args.size, ramp=ramp, supersample=args.supersample,
-                             antialias=args.antialias, warmup=False, **_style(args))
+                             size=args.size, style=style, supersample=args.supersample,
+                             antialias=args.antialias, warmup=False)
     _prepare_output(out)
     figures.save_image(img, out)
     return _done(out)
@@ -455,10 +463,9 @@ def _cmd_compare(args) -> int:
     from . import figures
 
     out = _check_output(args.output, figures.FIGURE_FORMATS, args.force, "a figure")
-    ramp = _ramp(args)
-    fig = figures.compare(args.mesh, modes=args.modes, views=args.view, ramp=ramp, size=args.size,
+    fig = figures.compare(args.mesh, modes=args.modes, views=args.view, style=_style(args), size=args.size,
                           supersample=args.supersample, antialias=args.antialias, title=args.title,
-                          progress=_progress(args), **_style(args))
+                          progress=_progress(args))
     return _save_figure(fig, out, args.dpi)
 
 
@@ -466,12 +473,11 @@ def _cmd_breakdown(args) -> int:
     from . import figures
 
     out = _check_output(args.output, figures.FIGURE_FORMATS, args.force, "a figure")
-    if args.mode in ("toon", "contour"):
-        raise ParameterError(f"mode {args.mode} has a single pass; use radial, mean, gaussian, max or min")
-    ramp = _ramp(args)
+    if not _modes.get(args.mode).needs_curvature:
+        raise ParameterError(f"mode {args.mode} has a single pass; use one of {', '.join(_modes.CURVATURE_NAMES)}")
     view = (args.azimuth, args.elevation) + ((args.distance,) if args.distance else ())
-    fig = figures.breakdown(args.mesh, args.mode, view, ramp, args.size, supersample=args.supersample,
-                            antialias=args.antialias, **_style(args))
+    fig = figures.breakdown(args.mesh, args.mode, view, _style(args), args.size,
+                            supersample=args.supersample, antialias=args.antialias)
     return _save_figure(fig, out, args.dpi)
 
 
@@ -490,14 +496,13 @@ def _cmd_turntable(args) -> int:
     from . import figures
 
     out = _check_output(args.output, figures.ANIMATION_FORMATS, args.force, "an animation")
-    figures._animation_format(out)  # mp4 without imageio-ffmpeg: say so before rendering
-    ramp = _ramp(args)
+    figures.animation_format(out)  # mp4 without imageio-ffmpeg: say so before rendering
+    style = _style(args)
     mesh, _ = figures.resolve_mesh(args.mesh)
     frames = figures.turntable_frames(mesh, args.mode, args.frames, size=args.size,
                                       elevation=args.elevation, start_azimuth=args.start_azimuth,
-                                      distance=args.distance, ramp=ramp, supersample=args.supersample,
-                                      antialias=args.antialias, progress=not args.quiet,
-                                      **_style(args))
+                                      distance=args.distance, style=style, supersample=args.supersample,
+                                      antialias=args.antialias, progress=not args.quiet)
     _prepare_output(out)
     tmp = out.with_name(f".{out.stem}.partial{out.suffix}")
     try:
@@ -527,7 +532,7 @@ def _cmd_demo(args) -> int:
     from . import figures
 
     out = _check_output(args.output, figures.FIGURE_FORMATS, args.force, "a figure")
-    fig = figures.compare(args.mesh, modes=list(MODES), size=args.size,
+    fig = figures.compare(args.mesh, modes=list(_modes.NAMES), size=args.size,
                           title=f"inkedu · {Path(str(args.mesh)).stem} in every mode",
                           progress=_progress(args))
     return _save_figure(fig, out, None)

@@ -46,13 +46,13 @@ import numpy as np
 
 from .errors import ParameterError
 
-__all__ = ["InkRamp", "ToonRamp", "FILTERS"]
+__all__ = ["InkRamp", "ToonRamp", "RampBase", "FILTERS", "as_color"]
 
 #: Texture filters a ramp may ask for (OpenGL ``GL_LINEAR`` / ``GL_NEAREST``).
 FILTERS = ("linear", "nearest")
 
 
-def _grey_or_rgb(value, name) -> np.ndarray:
+def as_color(value, name) -> np.ndarray:
     """A colour as (3,) float in [0, 1]; accepts a grey float, 3 floats or 3 ints 0..255."""
     if isinstance(value, str):
         raise ParameterError(f"{name} must be a grey level in [0, 1] or an RGB triple, got {value!r}")
@@ -110,7 +110,7 @@ def _sample_texture(tex: np.ndarray, u, v, filter: str) -> np.ndarray:
     return top * (1 - fy) + bot * fy
 
 
-class _RampBase:
+class RampBase:
     """Shared by InkRamp and ToonRamp: texture storage, image(), sample(), keys."""
 
     _texture: np.ndarray  # (h, w, 3) uint8, row 0 is v = 0
@@ -190,7 +190,7 @@ class _RampBase:
         return other
 
 
-class InkRamp(_RampBase):
+class InkRamp(RampBase):
     """The paper's 2D ink texture (Fig. 4), parametric or from an image.
 
     Parameters
@@ -249,32 +249,33 @@ class InkRamp(_RampBase):
         self.pale = _fraction(pale, "pale")
         self.grain = _fraction(grain, "grain")
         self.filter = _check_filter(filter)
-        self.paper_rgb = _grey_or_rgb(paper, "paper")
-        self.ink_rgb = _grey_or_rgb(ink, "ink")
+        self.paper_rgb = as_color(paper, "paper")
+        self.ink_rgb = as_color(ink, "ink")
         try:
             h, w = (int(s) for s in size)
         except (TypeError, ValueError) as exc:
             raise ParameterError(f"size must be (h, w) integers, got {size!r}") from exc
         if not (2 <= h <= 4096 and 1 <= w <= 4096):
             raise ParameterError(f"size must be (h, w) with 2 <= h <= 4096 and 1 <= w <= 4096, got {size!r}")
-        self.tones = self._check_tones(tones)
+        self.tones = self.check_tones(tones)
         self.seed = int(seed)
         self._texture = self._build(h, w)
 
     @staticmethod
-    def _check_tones(tones):
+    def check_tones(tones, name="tones"):
+        """Tone levels as a sorted tuple in [0, 1] (None stays None); an int N gives N even levels."""
         if tones is None:
             return None
         if isinstance(tones, (int, np.integer)) and not isinstance(tones, bool):
             if tones < 2:
-                raise ParameterError(f"tones must be at least 2 levels, got {tones}")
+                raise ParameterError(f"{name} must be at least 2 levels, got {tones}")
             return tuple(np.linspace(0.0, 1.0, int(tones)).tolist())
         try:
             levels = tuple(float(x) for x in tones)
         except (TypeError, ValueError) as exc:
-            raise ParameterError(f"tones must be an int or a sequence of levels in [0, 1], got {tones!r}") from exc
+            raise ParameterError(f"{name} must be an int or a sequence of levels in [0, 1], got {tones!r}") from exc
         if len(levels) < 2 or any(not (0.0 <= x <= 1.0) for x in levels):
-            raise ParameterError(f"tones needs >= 2 levels in [0, 1], got {tones!r}")
+            raise ParameterError(f"{name} needs >= 2 levels in [0, 1], got {tones!r}")
         return tuple(sorted(levels))
 
     def profile(self, v) -> np.ndarray:
@@ -354,7 +355,7 @@ class InkRamp(_RampBase):
         self.seed = 0
         self.filter = _check_filter(filter)
         self._texture = np.ascontiguousarray(arr[::-1])
-        self.paper_rgb = _grey_or_rgb(paper, "paper") if paper is not None else self._texture[-1, 0] / 255.0
+        self.paper_rgb = as_color(paper, "paper") if paper is not None else self._texture[-1, 0] / 255.0
         self.ink_rgb = self._texture[0, 0] / 255.0
         return self
 
@@ -370,7 +371,7 @@ class InkRamp(_RampBase):
                 f"tones={None if self.tones is None else len(self.tones)}, filter={self.filter!r})")
 
 
-class ToonRamp(_RampBase):
+class ToonRamp(RampBase):
     """The 1D toon-shading ramp of the paper's Eq. (1) / Fig. 1: N flat tones.
 
     Stored as an (N, 1) texture: texel ``i`` covers ``v`` in
@@ -411,7 +412,7 @@ class ToonRamp(_RampBase):
                 raise ParameterError(f"toon tones must lie in [0, 1], got {levels!r}")
         self.tones = tuple(float(t) for t in tones)
         self.levels = len(self.tones)
-        self.paper_rgb = _grey_or_rgb(paper, "paper")
+        self.paper_rgb = as_color(paper, "paper")
         self.ink_rgb = np.zeros(3)
         rgb = np.asarray(self.tones)[:, None] * self.paper_rgb[None, :]
         self._texture = np.ascontiguousarray(np.round(rgb * 255.0).astype(np.uint8)[:, None, :])

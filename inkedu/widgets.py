@@ -54,8 +54,6 @@ from jupyter_rfb import RemoteFrameBuffer
 
 __all__ = ["InkViewer", "EulerExplorer", "png_bytes"]
 
-_CURVATURE_MODES = ("radial", "mean", "gaussian", "max", "min")
-
 #: degrees of orbit per pixel of mouse drag
 DRAG_DEGREES_PER_PIXEL = 0.5
 
@@ -94,6 +92,45 @@ def _ramp_preview(image, height=24, width=256) -> np.ndarray:
     return np.repeat(row[cols][None, :], height, axis=0)
 
 
+def _as_mesh(mesh):
+    """A Trimesh from what InkViewer accepts: a Trimesh, a path, a bundled name, (V, F)."""
+    import trimesh
+
+    if isinstance(mesh, trimesh.Trimesh):
+        return mesh
+    from .figures import resolve_mesh
+
+    return resolve_mesh(mesh)[0]
+
+
+def _field_control(info, value, layout, style):
+    """A widget for one InkStyle field, from its metadata (range, step, choices, doc)."""
+    desc = info.name.replace("_", " ")
+    common = dict(description=desc, layout=layout, style=style)
+    if info.kind == "bool":
+        w = W.Checkbox(value=bool(value), indent=False, **common)
+    elif info.kind == "choice":
+        w = W.Dropdown(options=list(info.choices), value=value, **common)
+    elif info.kind == "int":
+        w = W.IntSlider(value=int(value), min=int(info.low), max=int(min(info.high, 64)),
+                        step=int(info.step or 1), continuous_update=True, **common)
+    elif info.kind in ("float", "gain"):
+        lo, hi = info.slider
+        if value is None or isinstance(value, str):
+            from .errors import ParameterError
+
+            raise ParameterError(f"{info.name} is {value!r}, no number to start a slider from; "
+                                 f"give one: controls={{{info.name!r}: value}}")
+        w = W.FloatSlider(value=float(value), min=lo, max=hi, step=info.step or (hi - lo) / 100,
+                          continuous_update=True, readout_format=".2f", **common)
+    else:
+        from .errors import ParameterError
+
+        raise ParameterError(f"{info.name} ({info.kind}) cannot be put on a slider; set it with style=")
+    w.tooltip = f"{info.doc} [{info.origin}]"
+    return w
+
+
 class _InkCanvas(RemoteFrameBuffer):
     """The image view: a jupyter_rfb frame buffer that forwards to its viewer."""
 
@@ -113,29 +150,29 @@ class InkViewer(W.VBox):
 
     Parameters
     ----------
-    mesh : trimesh.Trimesh
-        The mesh (use :func:`inkedu.load_mesh` or :func:`inkedu.data.load`).
+    mesh : trimesh.Trimesh, path or bundled name
+        The mesh (:func:`inkedu.load_mesh` / :func:`inkedu.data.load` are
+        applied to a path or a name such as ``"torus"``).
     mode : str
         One of :data:`inkedu.MODES` (``"radial"``, ``"mean"``, ...).
+    style : str, InkStyle or dict, optional
+        The starting style (a preset name or an :class:`~inkedu.InkStyle`;
+        default ``"line"``); the style menu switches presets.
     width, height : int
         Size of the rendered image in pixels.
     azimuth, elevation : float
         Initial orbit angles in degrees (see :func:`inkedu.orbit`).
-    ramp : InkRamp, optional
-        Initial ramp; its stroke width, softness, filter and tones seed the
-        ramp editor.
-    style : dict, optional
-        Extra keyword arguments for :meth:`InkRenderer.render` kept fixed
-        (e.g. ``{"passes": 2}``).
-    controls : dict, optional
-        More style keywords to put on sliders: ``{"a_g": (0, 1, 0.05, 0.2)}``
-        maps to a FloatSlider (min, max, step, value) whose value is passed as
-        ``a_g=...`` to :meth:`InkRenderer.render`.
+    controls : sequence of str or dict, optional
+        More :class:`~inkedu.InkStyle` fields to put on controls (a slider,
+        checkbox or menu built from the field's range, choices and doc), e.g.
+        ``["a_g", "depth_dilution"]``; a dict also gives their starting values.
     renderer : InkRenderer, optional
         Share an existing renderer of the same size; by default the viewer
         opens (and :meth:`close` releases) its own.
     max_fps : float
         Upper bound on the background render rate.
+    **overrides
+        Style fields to change from the start (``stroke_width=0.3``).
 
     Attributes
     ----------
@@ -145,66 +182,83 @@ class InkViewer(W.VBox):
         Orbit controls (degrees, degrees, distance factor; the mouse wheel zooms).
     mode : ipywidgets.Dropdown
         The pass-2 signal.
+    style_choice : ipywidgets.Dropdown
+        The preset the editor starts from (DOM class ``inkedu-style``).
     stroke_width, softness : ipywidgets.FloatSlider
-        Ramp editor: the ink band's height and the ink-to-paper transition.
-        ``stroke_width`` has DOM class ``inkedu-stroke-width``.
+        Ramp editor: the style's ``stroke_width`` and ``softness`` fields
+        (``stroke_width`` has DOM class ``inkedu-stroke-width``).
     gain : ipywidgets.FloatSlider
-        Pass-2 gain as a multiple of the renderer's automatic gain
-        (:meth:`InkRenderer.prepare`): 1 = auto, 2 = twice as much interior ink.
+        Pass-2 gain as a multiple of the style's gain (the automatic gain
+        for ``gain="auto"``, :meth:`InkRenderer.prepare`): 1 = the style's,
+        2 = twice as much interior ink.
     filter : ipywidgets.ToggleButtons
-        ``"linear"`` (GL_LINEAR, soft ink) or ``"nearest"`` (GL_NEAREST, hard toon bands).
+        The style's ``filter``: ``"linear"`` (GL_LINEAR) or ``"nearest"`` (GL_NEAREST).
     tones : ipywidgets.IntSlider
-        Number of grey levels the ramp's ink-to-paper transition is quantised
-        into (0 or 1: continuous).
+        Grey levels: the style's ``ramp_tones`` (0 or 1: continuous), or in
+        ``toon`` mode its ``tones`` (toon levels; below 2: 3).
     ramp_preview : ipywidgets.Image
-        The current ramp texture as an image, updated on every render.
+        The current pass-1 ramp texture as an image, updated when it changes.
     fps : ipywidgets.Label
         Frame-rate readout.
-    controls : dict[str, ipywidgets.FloatSlider]
-        Extra style sliders given by ``controls=``.
+    controls : dict[str, ipywidgets.Widget]
+        The extra field controls given by ``controls=``.
     render_count : int
         How many renders the viewer has done (throttling is visible here).
     """
+
+    #: the style fields the built-in ramp editor shows
+    EDITOR_FIELDS = ("stroke_width", "softness")
 
     def __init__(
         self,
         mesh,
         mode="radial",
         *,
+        style=None,
         width=480,
         height=360,
         azimuth=30.0,
         elevation=15.0,
-        ramp=None,
-        style=None,
         controls=None,
         renderer=None,
         max_fps=30.0,
+        **overrides,
     ):
-        from .render.renderer import MODES, InkRenderer
+        # state first, so that a failure below leaves an object close() can handle
+        self._timer = None
+        self._ink_renderer = None
+        self._own_renderer = False
+        from . import modes as _modes
+        from .render.renderer import InkRenderer
+        from .style import InkStyle
 
-        self.mesh = mesh
-        self.style = dict(style or {})
+        mode = _modes.check(mode)
+        base = InkStyle.coerce(style).replace(**overrides)
+        preset = style if isinstance(style, str) else None
+        extra = dict.fromkeys(controls) if isinstance(controls, (list, tuple)) else dict(controls or {})
+        InkStyle.check_names(extra)
+        self.mesh = _as_mesh(mesh)
         self.max_fps = float(max_fps)
         self.render_count = 0
-        self._own_renderer = renderer is None
-        self._ink_renderer = renderer if renderer is not None else InkRenderer(width, height)
+        self._base = base
         self._last = None
         self._last_ms = float("nan")
         self._dirty = True
-        self._timer = None
         self._next_allowed = 0.0
         self._drag = None
         self._base_distance = None
+        self._own_renderer = renderer is None
+        self._ink_renderer = renderer if renderer is not None else InkRenderer(width, height)
 
-        seed = self._ramp_seed(ramp)
         slider_layout = W.Layout(width="320px")
         style_desc = {"description_width": "90px"}
 
-        def fslider(desc, lo, hi, step, value, cls=None):
+        def fslider(desc, lo, hi, step, value, cls=None, tooltip=None):
             s = W.FloatSlider(value=value, min=lo, max=hi, step=step, description=desc,
                               continuous_update=True, readout_format=".2f",
                               layout=slider_layout, style=style_desc)
+            if tooltip:
+                s.tooltip = tooltip
             if cls:
                 s.add_class(cls)
             return s
@@ -215,22 +269,33 @@ class InkViewer(W.VBox):
         self.azimuth = fslider("azimuth", -180.0, 180.0, 1.0, float(azimuth), "inkedu-azimuth")
         self.elevation = fslider("elevation", -89.0, 89.0, 1.0, float(elevation), "inkedu-elevation")
         self.zoom = fslider("zoom", 0.4, 2.5, 0.05, 1.0, "inkedu-zoom")
-        self.mode = W.Dropdown(options=list(MODES), value=mode, description="mode",
+        self.mode = W.Dropdown(options=list(_modes.NAMES), value=mode, description="mode",
                                layout=slider_layout, style=style_desc)
         self.mode.add_class("inkedu-mode")
-        self.stroke_width = fslider("stroke width", 0.0, 0.8, 0.01, seed["stroke_width"],
-                                    "inkedu-stroke-width")
-        self.softness = fslider("softness", 0.0, 1.0, 0.01, seed["softness"], "inkedu-softness")
-        self.gain = fslider("gain", 0.0, 4.0, 0.05, float(self.style.pop("gain", 1.0)),
-                            "inkedu-gain")
-        self.filter = W.ToggleButtons(options=["linear", "nearest"], value=seed["filter"],
-                                      description="filter", style=style_desc)
+        names = list(InkStyle.presets())
+        self.style_choice = W.Dropdown(options=names + ([] if preset in names else ["(custom)"]),
+                                       value=preset if preset in names else "(custom)",
+                                       description="style", layout=slider_layout, style=style_desc)
+        self.style_choice.add_class("inkedu-style")
+        for name in self.EDITOR_FIELDS:
+            setattr(self, name, _field_control(InkStyle.field_info(name), getattr(base, name),
+                                               slider_layout, style_desc))
+        self.stroke_width.add_class("inkedu-stroke-width")
+        self.softness.add_class("inkedu-softness")
+        self.gain = fslider("gain", 0.0, 4.0, 0.05, 1.0, "inkedu-gain",
+                            "pass-2 gain as a multiple of the style's (automatic) gain")
+        self.filter = W.ToggleButtons(options=list(InkStyle.field_info("filter").choices),
+                                      value=base.ramps(mode)[0].filter, description="filter",
+                                      style=style_desc)
         self.filter.add_class("inkedu-filter")
-        self.tones = W.IntSlider(value=seed["tones"], min=0, max=8, description="tones",
+        self.tones = W.IntSlider(value=self._tones_of(base, mode), min=0, max=8, description="tones",
                                  layout=slider_layout, style=style_desc)
         self.tones.add_class("inkedu-tones")
         self.controls = {
-            name: fslider(name, *spec) for name, spec in (controls or {}).items()
+            name: _field_control(InkStyle.field_info(name),
+                                 getattr(base.for_mode(mode), name) if value is None else value,
+                                 slider_layout, style_desc)
+            for name, value in extra.items()
         }
         self.ramp_preview = W.Image(format="png", layout=W.Layout(width="256px", height="24px"))
         self.ramp_preview.add_class("inkedu-ramp-preview")
@@ -239,13 +304,14 @@ class InkViewer(W.VBox):
 
         for w in self._all_controls():
             w.observe(self._on_change, names="value")
+        self.style_choice.observe(self._on_style_choice, names="value")
 
         orbit_box = W.VBox([W.HTML("<b>view</b> (or drag on the image)"),
                             self.azimuth, self.elevation, self.zoom, self.mode])
-        ramp_box = W.VBox([W.HTML("<b>ink ramp</b>"), self.stroke_width, self.softness,
-                           self.gain, self.tones, self.filter,
+        ramp_box = W.VBox([W.HTML("<b>ink style</b>"), self.style_choice, self.stroke_width,
+                           self.softness, self.gain, self.tones, self.filter,
                            W.HBox([W.Label("ramp:"), self.ramp_preview])])
-        extra_box = [W.VBox([W.HTML("<b>style</b>"), *self.controls.values()])] if self.controls else []
+        extra_box = [W.VBox([W.HTML("<b>more fields</b>"), *self.controls.values()])] if self.controls else []
         panel = W.VBox([orbit_box, ramp_box, *extra_box, self.fps])
         super().__init__([W.HBox([self.view, panel])])
         self.add_class("inkedu-viewer-panel")
@@ -253,37 +319,52 @@ class InkViewer(W.VBox):
 
     # ------------------------------------------------------------------ state
     @staticmethod
-    def _ramp_seed(ramp):
-        from .ramp import InkRamp
-
-        ramp = ramp if ramp is not None else InkRamp()
-        tones = getattr(ramp, "tones", None)
-        sw = float(getattr(ramp, "stroke_width", 0.22))
-        soft = float(getattr(ramp, "softness", 0.12))
-        return {"stroke_width": 0.22 if math.isnan(sw) else sw,
-                "softness": 0.12 if math.isnan(soft) else soft,
-                "filter": getattr(ramp, "filter", "linear"),
-                "tones": len(tones) if tones else 0}
+    def _tones_of(style, mode) -> int:
+        if mode == "toon":
+            return int(style.tones)
+        t = style.ramp_tones
+        return 0 if t is None else len(t)
 
     def _all_controls(self):
         return [self.azimuth, self.elevation, self.zoom, self.mode, self.stroke_width,
                 self.softness, self.gain, self.filter, self.tones, *self.controls.values()]
 
+    def _on_style_choice(self, change):
+        """A preset picked from the menu: the editor starts from its values."""
+        from .style import InkStyle
+
+        if change["new"] == "(custom)":
+            return
+        self._base = InkStyle.preset(change["new"])
+        with self.hold_trait_notifications():
+            for name in self.EDITOR_FIELDS:
+                getattr(self, name).value = getattr(self._base, name)
+            self.filter.value = self._base.ramps(self.mode.value)[0].filter
+            self.tones.value = self._tones_of(self._base, self.mode.value)
+            self.gain.value = 1.0
+        self._on_change()
+
+    @property
+    def ink_style(self):
+        """The :class:`~inkedu.InkStyle` the controls describe now (gain as the style says)."""
+        changes = {name: getattr(self, name).value for name in self.EDITOR_FIELDS}
+        changes["filter"] = self.filter.value
+        t = self.tones.value
+        if self.mode.value == "toon":
+            changes["tones"] = t if t >= 2 else 3
+        else:
+            changes["ramp_tones"] = t if t >= 2 else None
+        changes.update({k: w.value for k, w in self.controls.items()})
+        base = self._base
+        if base.ramp1 is not None:  # a custom texture: the shape sliders do not apply
+            for name in self.EDITOR_FIELDS:
+                changes.pop(name)
+        return base.replace(**changes)
+
     @property
     def ramp(self):
-        """The ramp the editor describes now.
-
-        An :class:`inkedu.InkRamp` (stroke width, softness, tones, filter); in
-        ``toon`` mode a :class:`inkedu.ToonRamp` with ``tones`` levels (3 when
-        ``tones`` < 2) and the same filter.
-        """
-        from .ramp import InkRamp, ToonRamp
-
-        tones = self.tones.value
-        if self.mode.value == "toon":
-            return ToonRamp(tones if tones >= 2 else 3, filter=self.filter.value)
-        return InkRamp(stroke_width=self.stroke_width.value, softness=self.softness.value,
-                       tones=tones if tones >= 2 else None, filter=self.filter.value)
+        """The pass-1 ramp the editor describes now (a ToonRamp in toon mode)."""
+        return self.ink_style.ramps(self.mode.value)[0]
 
     @property
     def camera(self):
@@ -298,11 +379,12 @@ class InkViewer(W.VBox):
 
     def state(self) -> dict:
         """Everything the next render depends on, as plain values."""
-        st = {"mode": self.mode.value, "azimuth": self.azimuth.value,
-              "elevation": self.elevation.value, "zoom": self.zoom.value,
-              "stroke_width": self.stroke_width.value, "softness": self.softness.value,
-              "gain": self.gain.value, "filter": self.filter.value, "tones": self.tones.value}
-        st.update({k: s.value for k, s in self.controls.items()})
+        st = {"mode": self.mode.value, "style": self.style_choice.value,
+              "azimuth": self.azimuth.value, "elevation": self.elevation.value,
+              "zoom": self.zoom.value, "gain": self.gain.value, "filter": self.filter.value,
+              "tones": self.tones.value}
+        st.update({name: getattr(self, name).value for name in self.EDITOR_FIELDS})
+        st.update({k: w.value for k, w in self.controls.items()})
         return st
 
     # ---------------------------------------------------------------- drawing
@@ -310,15 +392,25 @@ class InkViewer(W.VBox):
         """The keyword arguments of the next :meth:`InkRenderer.render` call.
 
         ``renderer.render(viewer.mesh, **viewer.render_args())`` reproduces the
-        viewer's image in a script.
+        viewer's image in a script: ``mode``, ``camera`` and ``style`` (an
+        :class:`~inkedu.InkStyle` whose ``gain`` is the number the slider gives).
         """
-        kw = {"mode": self.mode.value, "camera": self.camera, "ramp": self.ramp, **self.style}
-        kw.update({k: s.value for k, s in self.controls.items()})
-        if self.mode.value in _CURVATURE_MODES:
-            # the slider scales the renderer's automatic (percentile) gain: 1 = auto
-            auto = self._ink_renderer.prepare(self.mesh, self.mode.value, smooth=kw.get("smooth", 1))
-            kw["gain"] = self.gain.value * auto
-        return kw
+        from . import modes as _modes
+
+        self._check_open()
+        st = self.ink_style
+        mode = self.mode.value
+        if _modes.get(mode).needs_curvature:
+            # the slider scales the style's gain (the automatic one for "auto"): 1 = the style's
+            g = self._ink_renderer.prepare(self.mesh, mode, st)
+            st = st.replace(gain=self.gain.value * g)
+        return {"mode": mode, "camera": self.camera, "style": st}
+
+    def _check_open(self):
+        if self._ink_renderer is None:
+            from .errors import BackendError
+
+            raise BackendError("this InkViewer is closed; create a new one")
 
     def _render(self):
         args = self.render_args()
@@ -332,7 +424,7 @@ class InkViewer(W.VBox):
         self._last_ms = float(gl_ms) if gl_ms is not None else dt * 1000.0
         wait = max(dt, 1.0 / self.max_fps)
         self._next_allowed = time.perf_counter() + wait
-        self._update_ramp_preview(args["ramp"])
+        self._update_ramp_preview(args["style"].ramps(args["mode"])[0])
         self._update_fps()
         return self._last
 
@@ -371,7 +463,13 @@ class InkViewer(W.VBox):
         """Render the pending state now (if anything changed) and return the image.
 
         Returns the (height, width, 3) uint8 array the view shows.
+
+        Raises
+        ------
+        BackendError
+            After :meth:`close`.
         """
+        self._check_open()
         if self._dirty:
             self._render()
         return self._last
@@ -441,15 +539,20 @@ class InkViewer(W.VBox):
         self.elevation.value = el  # both together still give one render
 
     def close(self):
-        """Close the widgets and release the renderer's OpenGL context."""
-        if self._timer is not None:
-            self._timer.cancel()
+        """Close the widgets and release the renderer's OpenGL context (safe to call twice)."""
+        timer = getattr(self, "_timer", None)
+        if timer is not None:
+            timer.cancel()
             self._timer = None
-        if self._own_renderer and self._ink_renderer is not None:
-            self._ink_renderer.close()
+        renderer = getattr(self, "_ink_renderer", None)
+        if getattr(self, "_own_renderer", False) and renderer is not None:
+            renderer.close()
         self._ink_renderer = None
-        for w in [self.view, *self._all_controls(), self.ramp_preview, self.fps]:
-            w.close()
+        parts = ("view", "azimuth", "elevation", "zoom", "mode", "style_choice", "stroke_width",
+                 "softness", "gain", "filter", "tones", "ramp_preview", "fps")
+        for w in [getattr(self, n, None) for n in parts] + list(getattr(self, "controls", {}).values()):
+            if w is not None:
+                w.close()
         super().close()
 
 

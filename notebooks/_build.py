@@ -141,10 +141,7 @@ from inkedu.widgets import InkViewer
 
 vase = inkedu.data.load("vase")
 toon_viewer = InkViewer(vase, mode="toon", width=SIZE, height=SIZE, elevation=10,
-                        ramp=ToonRamp(3), controls={
-                            "a_g": (0.0, 1.0, 0.05, 0.1), "a_l": (0.0, 1.0, 0.05, 0.1),
-                            "d_l": (0.0, 1.0, 0.05, 1.0), "a_m": (0.0, 1.0, 0.05, 1.0),
-                            "d_m": (0.0, 1.0, 0.05, 0.8)})
+                        controls={"a_g": 0.1, "a_l": 0.1, "d_l": 1.0, "a_m": 1.0, "d_m": 0.8})
 toon_viewer
 """),
     md(r"""
@@ -157,8 +154,8 @@ neighbours: smooth transitions, the soft look the ink passes use (Figs. 2, 3).
     code("""
 view = orbit(vase, azimuth=30, elevation=10)
 with InkRenderer(SIZE, SIZE) as r:
-    hard = r.render(vase, mode="toon", camera=view, ramp=ToonRamp(3, filter="nearest"))
-    soft = r.render(vase, mode="toon", camera=view, ramp=ToonRamp(3, filter="linear"))
+    hard = r.render(vase, mode="toon", camera=view, ramp1=ToonRamp(3, filter="nearest"))
+    soft = r.render(vase, mode="toon", camera=view, ramp1=ToonRamp(3, filter="linear"))
 T.show([hard, soft], ["GL_NEAREST (Fig. 1)", "GL_LINEAR (Figs. 2, 3)"]);
 """),
     md(r"""
@@ -175,7 +172,7 @@ styles = {
     "ink ramp, linear": InkRamp(stroke_width=0.3, softness=0.4),
 }
 with InkRenderer(SIZE, SIZE) as r:
-    imgs = {name: r.render(vase, mode="toon", camera=view, ramp=ramp) for name, ramp in styles.items()}
+    imgs = {name: r.render(vase, mode="toon", camera=view, ramp1=ramp) for name, ramp in styles.items()}
 T.show(imgs);
 """),
     md(r"""
@@ -200,7 +197,7 @@ filter never blends, the picture can contain only those four greys plus the pape
 background. Put your image in `my_image`.
 """),
     code("""
-my_image = None   # r.render(vase, mode="toon", camera=view, ramp=...)
+my_image = None   # r.render(vase, mode="toon", camera=view, ramp1=...)
 """),
     code("""
 T.check(my_image, what="the number of grey levels in your image",
@@ -220,7 +217,7 @@ T.check(my_C, toon_intensity(np.cos(np.radians(60)), **coeffs), what="C at 60°"
 """),
     solution("""
 with InkRenderer(SIZE, SIZE) as r:
-    my_image = r.render(vase, mode="toon", camera=view, ramp=ToonRamp(4, filter="nearest"))
+    my_image = r.render(vase, mode="toon", camera=view, ramp1=ToonRamp(4, filter="nearest"))
 T.check(my_image, what="the number of grey levels in your image",
         test=lambda img: len(np.unique(np.asarray(img)[..., 0])) <= 5)
 T.show([my_image], ["four tones"]);
@@ -296,7 +293,7 @@ The `contour` mode is pass 1 by itself. Same rock, three ramps:
 """),
     code("""
 with InkRenderer(SIZE, SIZE) as r:
-    pass1 = [r.render(rock, mode="contour", camera=cam, ramp=ramp) for ramp in ramps]
+    pass1 = [r.render(rock, mode="contour", camera=cam, ramp1=ramp) for ramp in ramps]
 T.show(pass1, [f"stroke_width {ramp.stroke_width}" for ramp in ramps],
        suptitle="pass 1: n·v through the ink texture (the paper's Fig. 5)");
 """),
@@ -310,7 +307,7 @@ variants = {"soft (softness 0.5)": InkRamp(stroke_width=0.2, softness=0.5),
             "3 grey tones": InkRamp(stroke_width=0.15, softness=0.5, tones=3),
             "GL_NEAREST": InkRamp(stroke_width=0.2, softness=0.5, filter="nearest")}
 with InkRenderer(SIZE, SIZE) as r:
-    T.show({k: r.render(rock, mode="contour", camera=cam, ramp=v) for k, v in variants.items()});
+    T.show({k: r.render(rock, mode="contour", camera=cam, ramp1=v) for k, v in variants.items()});
 """),
     md(r"""
 ## What pass 1 cannot show
@@ -352,7 +349,7 @@ far = orbit(sphere, distance=60.0, yfov=np.radians(3.0))   # far away: almost or
 s = 0.6
 with InkRenderer(256, 256) as r:                  # a sphere is cheap: always 256 px
     disc, depth = r.render(sphere, mode="contour", camera=far, return_depth=True,
-                           ramp=InkRamp(stroke_width=s, softness=0.0, filter="nearest"))
+                           ramp1=InkRamp(stroke_width=s, softness=0.0, filter="nearest"))
 inside = np.asarray(depth) > 0                    # pixels covered by the sphere
 ink = np.asarray(disc)[..., 0] < 128              # pixels with ink
 measured = (ink & inside).sum() / max(inside.sum(), 1)
@@ -533,7 +530,7 @@ rock = inkedu.data.load("rock")
 cr = inkedu.curvature.compute(rock)
 rcam = orbit(rock, azimuth=30, elevation=15)
 rpv = cr.per_view(rcam.position)
-L = inkedu.shading.scale_length(rock.vertices)     # make the values scale-free
+L = cr.length                      # R: makes the values scale-free
 fig, axes = plt.subplots(1, 2, figsize=(10, 4))
 T.plot_field(rock, rpv.kr * L, camera=rcam, ax=axes[0], title="k_r · R")
 T.plot_field(rock, rpv.dwkr * L**2, camera=rcam, ax=axes[1], title="D_w k_r · R²")

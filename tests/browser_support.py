@@ -472,7 +472,7 @@ class Frame:
     src: str
     mime: str
     data: bytes
-    pixels: "object"  # numpy array
+    pixels: object  # numpy array
 
     def save(self, path: Path) -> Path:
         from PIL import Image
@@ -641,7 +641,7 @@ class LabNotebook:
         try:
             loc.wait_for(state="attached", timeout=timeout(timeout_s) * 1000)
         except Exception as exc:
-            raise HarnessError(f"no element with class {css_class!r} appeared: {exc}\n{self.diagnostics()}")
+            raise HarnessError(f"no element with class {css_class!r} appeared: {exc}\n{self.diagnostics()}") from None
         return loc
 
     def viewer_image(self, css_class: str, timeout_s: float = 120.0):

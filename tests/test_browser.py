@@ -31,7 +31,6 @@ import time
 from pathlib import Path
 
 import pytest
-
 from browser_support import (  # tests/ is on sys.path (pytest's rootdir-relative import mode)
     ARTIFACTS,
     REPO,

@@ -78,11 +78,6 @@ def test_no_command_is_a_usage_error(capsys):
     assert_one_line_error(code, err, 2, "choose a command")
 
 
-def test_modes_match_the_renderer():
-    from inkedu.render import renderer
-    assert tuple(renderer.MODES) == cli.MODES
-
-
 def test_console_script_is_declared():
     text = (REPO / "pyproject.toml").read_text()
     assert 'inkedu = "inkedu.cli:main"' in text
@@ -294,7 +289,7 @@ def test_render_passes_and_ramp_options(capsys, tmp_path):
 
 @gl
 def test_compare_pdf_has_one_page(capsys, tmp_path, ball):
-    from inkedu.figures import _count_pdf_pages
+    from inkedu.figures import count_pdf_pages as _count_pdf_pages
 
     out = tmp_path / "fig.pdf"
     code, stdout, err = run(capsys, "compare", "torus", str(ball), "--modes", "radial,mean,max",

@@ -239,7 +239,10 @@ def test_scale_and_rotation_covariance():
     np.testing.assert_allclose(c2.k_min, c.k_min / s, rtol=1e-9, atol=1e-12)
     np.testing.assert_allclose(c2.normals, c.normals @ Q.T, atol=1e-9)
     assert c2.feature_size == pytest.approx(s * c.feature_size, rel=1e-9)
-    np.testing.assert_allclose(c2.scale_free("mean"), c.scale_free("mean"), rtol=1e-9, atol=1e-12)
+    # scale-free values: the same after scaling and moving (R is half the axis-aligned
+    # box diagonal, so a rotation may change it; the automatic gain does not care)
+    c3 = curvature.compute((s * V + [1.0, -2.0, 3.0], F), cache=False)
+    np.testing.assert_allclose(c3.scale_free("mean"), c.scale_free("mean"), rtol=1e-9, atol=1e-12)
     # the derivative tensor in a frame-independent form: C(x,x,x), x = dir_max
     np.testing.assert_allclose(np.abs(c2.dcurv[:, 0]), np.abs(c.dcurv[:, 0]) / s**2,
                                rtol=1e-6, atol=1e-9)

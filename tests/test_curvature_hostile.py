@@ -39,7 +39,7 @@ def check_sane(c, cameras=((0.0, 0.0, 10.0), (3.0, -4.0, 1.0))):
         v = c.per_view(cam)
         for name in ("ndotv", "kr", "dwkr", "sc_test", "sin2theta"):
             assert np.all(np.isfinite(getattr(v, name))), f"per_view {name} has NaN/inf"
-    for mode in curvature.MODES:
+    for mode in ("mean", "gaussian", "max", "min"):
         assert np.all(np.isfinite(c.value(mode)))
 
 
@@ -292,8 +292,8 @@ def test_per_view_smoothing_and_scale_free():
     v2 = c.per_view((0, 1, 6), smooth=2)
     assert np.all(np.isfinite(v2.dwkr)) and np.all(np.isfinite(v2.sc_test))
     assert np.std(v2.kr) <= np.std(v0.kr) + 1e-12
-    np.testing.assert_allclose(v0.scale_free("kr"), v0.kr * c.feature_size)
-    np.testing.assert_allclose(v0.scale_free("dwkr"), v0.dwkr * c.feature_size**2)
+    np.testing.assert_allclose(v0.scale_free("kr"), v0.kr * c.length)
+    np.testing.assert_allclose(v0.scale_free("dwkr"), v0.dwkr * c.length**2)
     with pytest.raises(ParameterError):
         v0.scale_free("nope")
     with pytest.raises(ParameterError):
@@ -321,10 +321,11 @@ def test_result_does_not_alias_the_mesh():
 
 def test_value_modes_and_scale_free():
     c = curvature.compute(trimesh.creation.icosphere(3, radius=2.0))
-    fs = c.feature_size
-    np.testing.assert_allclose(c.value("mean"), c.mean * fs)
-    np.testing.assert_allclose(c.value("gaussian"), c.gaussian * fs**2)
-    np.testing.assert_allclose(c.value("max"), c.k_max * fs)
+    R = c.length  # half the bounding-box diagonal, as the renderer scales
+    assert R == pytest.approx(0.5 * np.linalg.norm(np.ptp(c.vertices, axis=0)))
+    np.testing.assert_allclose(c.value("mean"), c.mean * R)
+    np.testing.assert_allclose(c.value("gaussian"), c.gaussian * R**2)
+    np.testing.assert_allclose(c.value("max"), c.k_max * R)
     np.testing.assert_allclose(c.value("min", scale_free=False), c.k_min)
     np.testing.assert_allclose(c.value("k_max"), c.value("max"))
     # scale-free: the same on a sphere of any radius

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -12,8 +13,6 @@ import inkedu
 from inkedu import data, shapes
 from inkedu.errors import MeshError
 from inkedu.mesh import report
-
-from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -18,7 +18,7 @@ def _img(h=40, w=60, seed=0):
 
 
 def _pdf_pages(path) -> int:
-    return F._count_pdf_pages(path.read_bytes())
+    return F.count_pdf_pages(path.read_bytes())
 
 
 # --------------------------------------------------------------------------
@@ -268,8 +268,11 @@ def test_camera_for_views():
 def test_caption_names_mode_filter_and_time():
     from inkedu.ramp import InkRamp
 
-    assert F.caption("radial", InkRamp(filter="linear"), 12.34) == "radial · linear · 12.3 ms"
-    assert F.caption("max", InkRamp(filter="nearest"), 123.4) == "max · nearest · 123 ms"
+    assert F.caption("radial", "line", 12.34) == "radial · linear · 12.3 ms"
+    assert F.caption("max", {"filter": "nearest"}, 123.4) == "max · nearest · 123 ms"
+    assert F.caption("toon", None, None) == "toon · nearest · – ms"
+    custom = F.caption("mean", None, 1.0, overrides={"ramp1": InkRamp(filter="nearest")})
+    assert custom == "mean · nearest · 1.0 ms"
 
 
 # --------------------------------------------------------------------------
@@ -288,8 +291,11 @@ class _FakeRenderer:
     def __exit__(self, *exc):
         return False
 
-    def render(self, mesh, mode="radial", camera=None, ramp=None, **style):
-        type(self).calls.append((self.width, self.height, mode, style.get("passes", "both")))
+    def render(self, mesh, mode="radial", camera=None, style=None, **overrides):
+        from inkedu import InkStyle
+
+        st = InkStyle.coerce(style).replace(**overrides)
+        type(self).calls.append((self.width, self.height, mode, st.passes))
         img = np.full((self.height, self.width, 3), 255, np.uint8)
         img[self.height // 4: 3 * self.height // 4, self.width // 4: 3 * self.width // 4] = 0
         self.last_frame_ms = 1.5
@@ -303,7 +309,6 @@ def fake_renderer(monkeypatch):
 
     mod = types.ModuleType("inkedu.render.renderer")
     mod.InkRenderer = _FakeRenderer
-    mod.MODES = ("toon", "contour", "radial", "mean", "gaussian", "max", "min")
     monkeypatch.setitem(sys.modules, "inkedu.render.renderer", mod)
     _FakeRenderer.calls = []
     return _FakeRenderer
@@ -337,7 +342,7 @@ def test_breakdown_asks_for_each_pass(fake_renderer):
 def test_ramp_gallery_rows_are_ramps(fake_renderer):
     fig = F.ramp_gallery("torus", None, size=32)
     assert fig.inkedu_layout["rows"] == 2
-    assert fig.inkedu_layout["cols"] == len(F.default_ramps())
+    assert fig.inkedu_layout["cols"] == len(F.gallery_ramps())
     assert [c[2] for c in fake_renderer.calls][-1] == "toon"  # a ToonRamp renders in toon mode
     texts = [t.get_text() for t in fig.texts]
     assert any(t.startswith("nearest · nearest") for t in texts)
@@ -431,7 +436,7 @@ def test_ramp_gallery_shows_each_ramp_with_its_image(tmp_path):
     thin, hard = fig.inkedu_images[0]
     assert not np.array_equal(thin, hard)
     fig2 = F.ramp_gallery("torus", None, size=48)
-    assert fig2.inkedu_layout["cols"] == len(F.default_ramps())
+    assert fig2.inkedu_layout["cols"] == len(F.gallery_ramps())
     F.save(fig2, tmp_path / "r.pdf")
 
 

@@ -37,6 +37,7 @@ def test_error_family():
 
 
 DOCUMENTED = ["inkedu.mesh", "inkedu.data", "inkedu.shapes", "inkedu.ramp", "inkedu.shading",
+              "inkedu.modes", "inkedu.style", "inkedu.curvature.view",
               "inkedu.camera", "inkedu.curvature", "inkedu.curvature.frames", "inkedu.render.backend",
               "inkedu.render.renderer", "inkedu.figures", "inkedu.cli", "inkedu.benchmark"]
 

@@ -12,17 +12,10 @@ import numpy as np
 import pytest
 
 import inkedu
-from inkedu.render.renderer import InkRenderer
 
 pytestmark = pytest.mark.gl
 
 SIZE = 256
-
-
-@pytest.fixture(scope="module")
-def r():
-    with InkRenderer(SIZE, SIZE) as ren:
-        yield ren
 
 
 def _agree(a, b):
@@ -69,10 +62,10 @@ def test_gpu_matches_the_oracle_fields(r, shared):
     the radial picture differs from the contour one (pass 2 does something)."""
     import trimesh
 
-    from inkedu.shading import fields_from_oracle
+    from inkedu.curvature import Curvature
 
-    P, F, fields = fields_from_oracle(shared / "oracle" / "koala_100k.npz")
-    mesh = trimesh.Trimesh(P, F, process=False)
+    fields = Curvature.from_trimesh2(shared / "oracle" / "koala_100k.npz")
+    mesh = trimesh.Trimesh(fields.vertices, fields.faces, process=False)
     cam = inkedu.orbit(mesh, 30, 15)
     gpu = r.render(mesh, mode="radial", camera=cam, curvature=fields, smooth=0, suggestive=True)
     cpu = r.render(mesh, mode="radial", camera=cam, curvature=fields, smooth=0, suggestive=True,

@@ -27,10 +27,7 @@ def look():
     return mod
 
 
-@pytest.fixture(scope="module")
-def r():
-    with inkedu.InkRenderer(512, 512) as ren:
-        yield ren
+SIZE = 512
 
 
 @pytest.mark.parametrize("name,az", [("spot_tri_5k.obj", 35), ("koala_100k.obj", 155),

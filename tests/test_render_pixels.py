@@ -11,35 +11,14 @@ from scipy import ndimage
 
 import inkedu
 from inkedu.errors import BackendError, MeshError, ParameterError
+from inkedu.modes import NAMES as MODES
 from inkedu.ramp import InkRamp, ToonRamp
-from inkedu.render.renderer import MODES, InkRenderer
+from inkedu.render.renderer import InkRenderer
 
 pytestmark = pytest.mark.gl
 
 SIZE = 192
 DARK = 128
-
-
-@pytest.fixture(scope="module")
-def r():
-    with InkRenderer(SIZE, SIZE) as ren:
-        yield ren
-
-
-@pytest.fixture(scope="module")
-def sphere():
-    return inkedu.data.load("sphere")
-
-
-@pytest.fixture(scope="module")
-def torus():
-    return inkedu.data.load("torus")
-
-
-@pytest.fixture(scope="module")
-def vase():
-    """Bundled vase: grooves and bulges, concave and convex."""
-    return inkedu.data.load("vase")
 
 
 def grey(img):
@@ -53,6 +32,7 @@ def silhouette(mask):
 def test_modes_tuple():
     assert MODES == ("toon", "contour", "radial", "mean", "gaussian", "max", "min")
     assert inkedu.MODES is MODES and inkedu.InkRenderer is InkRenderer
+    assert inkedu.modes.CURVATURE_NAMES == MODES[2:]
 
 
 @pytest.mark.parametrize("mode", MODES)
@@ -160,7 +140,7 @@ def test_toon_nearest_gives_at_most_n_tones_and_linear_more(r, sphere):
         lin, _ = r.render(sphere, mode="toon", tones=n, filter="linear", return_depth=True)
         assert len(np.unique(grey(lin)[depth > 0])) > n
     ramp = ToonRamp([0.2, 0.6, 1.0], filter="nearest")
-    img, depth = r.render(sphere, mode="toon", ramp=ramp, return_depth=True)
+    img, depth = r.render(sphere, mode="toon", ramp1=ramp, return_depth=True)
     assert set(np.unique(grey(img)[depth > 0])) <= {51.0, 153.0, 255.0}
 
 
@@ -180,10 +160,10 @@ def test_toon_eq1_coefficients_and_light_placement(r, sphere):
 
 
 def test_nearest_contour_is_two_tone_and_linear_is_soft(r, sphere):
-    hard = r.render(sphere, mode="contour", ramp=InkRamp(stroke_width=0.3, softness=0.0, pale=0.0,
+    hard = r.render(sphere, mode="contour", ramp1=InkRamp(stroke_width=0.3, softness=0.0, pale=0.0,
                                                          filter="nearest"), min_stroke_px=0)
     assert set(np.unique(grey(hard))) <= {0.0, 255.0}
-    soft = r.render(sphere, mode="contour", ramp=InkRamp(stroke_width=0.3, softness=0.3))
+    soft = r.render(sphere, mode="contour", ramp1=InkRamp(stroke_width=0.3, softness=0.3))
     assert len(np.unique(grey(soft))) > 10
 
 
@@ -201,11 +181,11 @@ def test_background_is_the_paper_colour(r, torus):
     paper = (0.93, 0.88, 0.76)
     ramp = InkRamp(paper=paper)
     for mode in ("contour", "radial", "mean"):
-        img, depth = r.render(torus, mode=mode, ramp=ramp, ramp2=InkRamp(paper=paper), return_depth=True)
+        img, depth = r.render(torus, mode=mode, ramp1=ramp, ramp2=InkRamp(paper=paper), return_depth=True)
         bg = img[depth == 0]
         expected = np.round(np.array(paper) * 255)
         assert np.abs(bg - expected).max() <= 1
-    img, depth = r.render(torus, mode="toon", ramp=ToonRamp(3, paper=paper), return_depth=True)
+    img, depth = r.render(torus, mode="toon", ramp1=ToonRamp(3, paper=paper), return_depth=True)
     assert np.abs(img[depth == 0] - np.round(np.array(paper) * 255)).max() <= 1
 
 
@@ -253,8 +233,8 @@ def test_suggestive_overlay_draws_thin_lines(r, vase):
 def test_depth_dilution_makes_far_strokes_paler(r, torus):
     cam = inkedu.orbit(torus, 0, 30)
     ramp = InkRamp(stroke_width=0.3, softness=0.0, pale=0.8)
-    flat = grey(r.render(torus, mode="contour", camera=cam, ramp=ramp))
-    img, depth = r.render(torus, mode="contour", camera=cam, ramp=ramp, depth_dilution=1.0,
+    flat = grey(r.render(torus, mode="contour", camera=cam, ramp1=ramp))
+    img, depth = r.render(torus, mode="contour", camera=cam, ramp1=ramp, depth_dilution=1.0,
                           return_depth=True)
     g = grey(img)
     obj = depth > 0
@@ -304,7 +284,7 @@ def test_bad_parameters_raise_parameter_error(r, sphere):
     with pytest.raises(ParameterError):
         r.render(sphere, mode="contour", suggestive=True)
     with pytest.raises(ParameterError):
-        r.render(sphere, mode="contour", ramp="black")
+        r.render(sphere, mode="contour", ramp1="black")
     with pytest.raises(ParameterError):
         r.render(sphere, mode="contour", camera="front")
     with pytest.raises(ParameterError):
@@ -328,30 +308,29 @@ def test_bad_meshes_raise_mesh_error(r):
 
 
 def test_no_nan_reaches_the_image_from_bad_curvature(r, sphere):
-    from inkedu.curvature import compute
-    from inkedu.shading import fields_from_curvature
+    """Curvature with NaN/inf is refused with a clear MeshError, on either per-view path."""
+    import dataclasses
 
-    f = fields_from_curvature(compute(sphere))
-    import copy
+    from inkedu.curvature import Curvature, compute
 
-    g = copy.deepcopy(f)
-    g.k_max = g.k_max.copy()
-    g.k_max[::7] = np.nan
-    g.dcurv = g.dcurv.copy()
-    g.dcurv[::5] = np.inf
-    g.extra = {}
-    from inkedu.shading import CurvatureFields
-
-    g = CurvatureFields(normals=g.normals, dir_max=g.dir_max, dir_min=g.dir_min, k_max=g.k_max,
-                        k_min=g.k_min, dcurv=g.dcurv, feature_size=g.feature_size)
-    for pv in ("gpu", "cpu"):
-        img = r.render(sphere, mode="radial", curvature=g, per_view=pv, suggestive=True, smooth=0)
-        # a sphere: silhouette ink, paper inside, nothing strange anywhere
-        assert grey(img)[SIZE // 2, SIZE // 2] == 255
+    good = compute(sphere)
+    k = good.k_max.copy()
+    k[::7] = np.nan
+    C = good.dcurv.copy()
+    C[::5] = np.inf
+    with pytest.raises(MeshError, match="NaN"):
+        Curvature.from_arrays(good.vertices, good.faces, good.normals, k, good.k_min, good.dir_max,
+                              good.dcurv, good.feature_size)
+    for bad in (dataclasses.replace(good, k_max=k), dataclasses.replace(good, dcurv=C)):
+        for pv in ("gpu", "cpu"):
+            with pytest.raises(MeshError, match="NaN/inf"):
+                r.render(sphere, mode="radial", curvature=bad, per_view=pv, suggestive=True, smooth=0)
+    img = r.render(sphere, mode="radial", curvature=good, suggestive=True, smooth=0)
+    assert grey(img)[SIZE // 2, SIZE // 2] == 255  # a sphere: silhouette ink, paper inside
 
 
 def test_gpu_path_does_no_per_frame_cpu_work(r, torus, monkeypatch):
-    from inkedu import shading
+    from inkedu.render import program
 
     cam0 = inkedu.orbit(torus, 0, 30)
     r.render(torus, mode="radial", camera=cam0)  # upload + auto gain once
@@ -369,7 +348,7 @@ def test_gpu_path_does_no_per_frame_cpu_work(r, torus, monkeypatch):
         calls["upload"] += 1
         return orig_add(self)
 
-    monkeypatch.setattr(shading, "per_view", no_per_view)
+    monkeypatch.setattr(program, "cpu_per_view", no_per_view)
     monkeypatch.setattr(pyrender.Primitive, "_add_to_context", count_add)
     from inkedu import curvature
 
@@ -393,7 +372,7 @@ def test_closed_renderer_raises_backend_error(sphere):
 
 def test_antialias_renderer(sphere):
     with InkRenderer(64, 64, antialias=True) as ren:
-        img = ren.render(sphere, mode="contour", ramp=InkRamp(stroke_width=0.3, softness=0.0,
+        img = ren.render(sphere, mode="contour", ramp1=InkRamp(stroke_width=0.3, softness=0.0,
                                                                filter="nearest", pale=0.0), min_stroke_px=0)
     # MSAA gives intermediate tones along the sphere's outline
     assert len(np.unique(grey(img))) > 2

@@ -1,6 +1,8 @@
-"""inkedu.shading: Eq. (1), rtsc per-view formulas, value mapping, smoothing.
+"""inkedu.shading (Eq. (1), value mapping, automatic gain) and the per-view reference.
 
-These are the NumPy references of what the ink shaders compute.
+These are the NumPy references of what the ink shaders compute; the per-view
+terms live in :mod:`inkedu.curvature.view` and are reached through
+:meth:`inkedu.curvature.Curvature.per_view`.
 """
 
 from __future__ import annotations
@@ -8,9 +10,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from inkedu import shading
-from inkedu.shading import (CurvatureFields, auto_gain, fields_from_oracle, map_value, per_view,
-                            smooth_fields, toon_intensity, vertex_normals)
+from inkedu import modes, shading
+from inkedu.curvature import Curvature
+from inkedu.curvature.frames import vertex_normals
+from inkedu.shading import auto_gain, map_value, toon_intensity
 
 ORACLES = ["sphere_r2_10k", "torus_R3_r1_10k_cam4_-3_8", "ellipsoid_321_10k", "spot_tri_5k", "koala_100k"]
 
@@ -25,8 +28,7 @@ def test_eq1_toon_intensity():
 @pytest.mark.parametrize("name", ORACLES)
 def test_per_view_matches_rtsc_oracle(shared, name):
     d = np.load(shared / "oracle" / f"{name}.npz")
-    P, F, f = fields_from_oracle(d)
-    pv = f.per_view(d["camera"], P)
+    pv = Curvature.from_trimesh2(d).per_view(d["camera"])
     ok = 1.0 - d["ndotv"].astype(float) ** 2 > 1e-3  # kr is ill-conditioned where sin(theta) ~ 0
     np.testing.assert_allclose(pv.ndotv, d["ndotv"], atol=1e-5)
     scale_k = np.abs(d["kr"]).max()
@@ -41,40 +43,52 @@ def test_per_view_matches_rtsc_oracle(shared, name):
 
 def test_oracle_frame_swap_keeps_the_invariants(shared):
     d = np.load(shared / "oracle" / "spot_tri_5k.npz")
-    P, F, f = fields_from_oracle(d)
-    assert np.all(f.k_max >= f.k_min)
-    np.testing.assert_allclose(f.dir_min, np.cross(f.normals, f.dir_max), atol=1e-5)
+    c = Curvature.from_trimesh2(d)
+    assert np.all(c.k_max >= c.k_min)
+    np.testing.assert_allclose(c.dir_min, np.cross(c.normals, c.dir_max), atol=1e-5)
     assert (d["k1"] < d["k2"]).any()  # the swap was exercised
+    np.testing.assert_allclose(c.mean, 0.5 * (d["k1"] + d["k2"]), rtol=1e-6, atol=1e-9)
 
 
-def test_per_view_agrees_with_the_curvature_module(shared):
-    import inkedu
-    from inkedu import curvature
+def test_from_arrays_refuses_bad_fields(tetra):
+    from inkedu.errors import MeshError
 
-    m = inkedu.load_mesh(shared / "meshes" / "spot_tri_5k.obj")
-    c = curvature.compute(m)
-    cam = np.asarray(m.vertices).mean(0) + np.array([1.0, 2.0, 3.0])
-    ref = c.per_view(cam)
-    f = shading.fields_from_curvature(c)
-    mine = per_view(m.vertices, f.normals, f.dir_max, f.dir_min, f.k_max, f.k_min, f.dcurv,
-                    f.feature_size, cam)
-    for k in ("ndotv", "kr", "dwkr", "sc_test"):
-        a, b = getattr(mine, k), np.asarray(getattr(ref, k))
-        np.testing.assert_allclose(a, b, rtol=1e-9, atol=1e-9 * (np.abs(b).max() + 1))
+    v, f = tetra
+    n = np.tile([0.0, 0.0, 1.0], (4, 1))
+    good = dict(normals=n, k_max=np.ones(4), k_min=np.zeros(4), dir_max=np.tile([1.0, 0, 0], (4, 1)),
+                dcurv=np.zeros((4, 4)), feature_size=0.1)
+    Curvature.from_arrays(v, f, **good)
+    with pytest.raises(MeshError, match="k_min has shape"):
+        Curvature.from_arrays(v, f, **{**good, "k_min": np.zeros(3)})
+    with pytest.raises(MeshError, match="NaN"):
+        Curvature.from_arrays(v, f, **{**good, "k_max": np.array([1, np.nan, 1, 1])})
+    with pytest.raises(MeshError, match="feature_size"):
+        Curvature.from_arrays(v, f, **{**good, "feature_size": 0.0})
 
 
 def test_per_view_degenerate_views_never_nan():
     n = np.array([[0.0, 0.0, 1.0], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0]])
     e1 = np.array([[1.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]])
-    e2 = np.cross(n, e1)
     p = np.array([[0.0, 0.0, 0.0], [0.0, 0.0, 0.0], [0.0, 0.0, 5.0]])
-    C = np.ones((3, 4))
-    pv = per_view(p, n, e1, e2, np.array([2.0, 1.0, 1.0]), np.array([1.0, 1.0, -1.0]), C, 0.1,
-                  np.array([0.0, 0.0, 5.0]))
+    c = Curvature.from_arrays(p, [[0, 1, 2]], n, [2.0, 1.0, 1.0], [1.0, 1.0, -1.0], e1, np.ones((3, 4)), 0.1)
+    pv = c.per_view(np.array([0.0, 0.0, 5.0]))  # the eye sits on vertex 2
     for a in (pv.ndotv, pv.kr, pv.dwkr, pv.sc_test):
         assert np.all(np.isfinite(a))
     assert pv.kr[0] == pytest.approx(1.5)  # view along the normal: mean curvature
     assert pv.dwkr[0] == 0.0
+
+
+def test_per_view_takes_a_camera():
+    import trimesh
+
+    import inkedu
+    from inkedu import curvature
+
+    c = curvature.compute(trimesh.creation.icosphere(3))
+    cam = inkedu.orbit(c.vertices, 40, 10)
+    a, b = c.per_view(cam), c.per_view(cam.position)
+    np.testing.assert_array_equal(a.dwkr, b.dwkr)
+    np.testing.assert_allclose(a.scale_free("kr"), a.kr * c.length)
 
 
 def test_map_value_dead_zone_and_fade():
@@ -86,6 +100,11 @@ def test_map_value_dead_zone_and_fade():
     assert faded[4] == 0.0  # strong ones keep full ink
     assert np.all(np.diff(faded[:6]) <= 0)
     assert np.all((faded >= 0) & (faded <= 1))
+    # the fade is a smoothstep: half way through it, half the ink
+    x = map_value(np.array([-0.4]), gain=1.0, offset=0.0, dead_zone=0.2, fade=0.4)
+    assert x[0] == pytest.approx(0.5)
+    quarter = map_value(np.array([-0.3]), gain=1.0, offset=0.0, dead_zone=0.2, fade=0.4)
+    assert quarter[0] == pytest.approx(1 - 0.15625)  # 3y²-2y³ at y = 1/4, not linear (0.25)
 
 
 def test_auto_gain_uses_a_robust_percentile():
@@ -101,12 +120,33 @@ def test_auto_gain_uses_a_robust_percentile():
     assert np.isfinite(auto_gain(np.zeros(10)))
 
 
+def test_mode_values_and_gain_for_follow_the_registry():
+    import inkedu
+    from inkedu import InkStyle, curvature
+
+    c = curvature.compute(inkedu.data.load("ellipsoid"))
+    for m in modes.curvature_modes():
+        vals = shading.mode_values(c, m.name)
+        assert np.all(np.isfinite(vals)) and vals.size > 0
+        if not m.view_dependent:
+            np.testing.assert_allclose(vals, c.value(m.name))
+        g = shading.gain_for(c, m.name, InkStyle())
+        assert g * m.mapping.sign < 0  # the inked side maps below the offset
+    radial = shading.mode_values(c, "radial")
+    assert radial.size > len(c)  # pooled over several views
+    assert shading.gain_for(c, "mean", InkStyle(gain=0.25)) == 0.25
+    # a higher percentile reaches stronger features: a smaller gain
+    lo = shading.gain_for(c, "max", InkStyle(percentile=50))
+    hi = shading.gain_for(c, "max", InkStyle(percentile=99, gain_floor=0.0, gain_contrast=0.0))
+    assert abs(hi) < abs(lo)
+
+
 def test_vertex_normals_match_the_oracle(shared):
     d = np.load(shared / "oracle" / "koala_100k.npz")
     np.testing.assert_allclose(vertex_normals(d["positions"], d["faces"]), d["normals"], atol=1e-5)
 
 
-def _noisy_sphere_fields(seed=0):
+def _noisy_sphere(seed=0):
     import trimesh
 
     m = trimesh.creation.icosphere(subdivisions=3, radius=2.0)
@@ -115,41 +155,31 @@ def _noisy_sphere_fields(seed=0):
     e1 /= np.linalg.norm(e1, axis=1, keepdims=True)
     rng = np.random.default_rng(seed)
     k = 0.5 + 0.2 * rng.normal(size=len(n))
-    f = CurvatureFields(normals=n, dir_max=e1, dir_min=np.cross(n, e1), k_max=k + 0.05, k_min=k - 0.05,
-                        dcurv=rng.normal(size=(len(n), 4)), feature_size=0.1)
-    return m, f
+    c = Curvature.from_arrays(m.vertices, m.faces, n, k + 0.05, k - 0.05, e1, rng.normal(size=(len(n), 4)), 0.1)
+    return m, c
 
 
 def test_smoothing_reduces_noise_and_keeps_the_mean():
-    m, f = _noisy_sphere_fields()
-    s = smooth_fields(f, m.faces, iterations=2)
+    m, c = _noisy_sphere()
+    s = c.smoothed(2)
+    assert s.smoothing == 2 and c.smoothed(2) is s  # cached
     assert np.all(s.k_max >= s.k_min)
     np.testing.assert_allclose(s.dir_min, np.cross(s.normals, s.dir_max), atol=1e-9)
-    assert s.mean.std() < 0.6 * f.mean.std()
-    assert s.mean.mean() == pytest.approx(f.mean.mean(), rel=0.02)
-    assert np.abs(s.dcurv).mean() < np.abs(f.dcurv).mean()
-    assert smooth_fields(f, m.faces, iterations=0) is f
+    assert s.mean.std() < 0.6 * c.mean.std()
+    assert s.mean.mean() == pytest.approx(c.mean.mean(), rel=0.02)
+    assert np.abs(s.dcurv).mean() < np.abs(c.dcurv).mean()
+    assert c.smoothed(0) is c
 
 
 def test_smoothing_is_frame_independent():
-    """Rotating every vertex frame by 90 degrees (and the tensors with it) changes nothing."""
-    m, f = _noisy_sphere_fields(1)
-    # the same tensors in the (dir_min, -dir_max) frame: (C0..C3) -> (C3, -C2, C1, -C0), k swap
-    g = CurvatureFields(normals=f.normals, dir_max=f.dir_min, dir_min=-f.dir_max, k_max=f.k_min,
-                        k_min=f.k_max, dcurv=np.stack([f.dcurv[:, 3], -f.dcurv[:, 2], f.dcurv[:, 1],
-                                                       -f.dcurv[:, 0]], axis=1), feature_size=0.1)
-    a = smooth_fields(f, m.faces, 1)
-    b = smooth_fields(g, m.faces, 1)
+    """Turning every vertex frame by 180 degrees (and the odd tensor C with it) changes nothing."""
+    m, c = _noisy_sphere(1)
+    g = Curvature.from_arrays(m.vertices, m.faces, c.normals, c.k_max, c.k_min, -c.dir_max, -c.dcurv,
+                              c.feature_size, point_areas=c.point_areas, dir_min=-c.dir_min)
+    a, b = c.smoothed(1), g.smoothed(1)
     np.testing.assert_allclose(a.k_max, b.k_max, atol=1e-9)
     np.testing.assert_allclose(a.k_min, b.k_min, atol=1e-9)
     cam = np.array([3.0, 4.0, 5.0])
-    pa, pb = a.per_view(cam, m.vertices), b.per_view(cam, m.vertices)
+    pa, pb = a.per_view(cam), b.per_view(cam)
     np.testing.assert_allclose(pa.dwkr, pb.dwkr, atol=1e-9)
     np.testing.assert_allclose(pa.kr, pb.kr, atol=1e-9)
-
-
-def test_mode_defaults_are_complete():
-    for mode in ("radial", "mean", "gaussian", "max", "min"):
-        d = shading.MODE_DEFAULTS[mode]
-        assert d["sign"] in (-1.0, 1.0) and 0 < d["percentile"] <= 100
-        assert shading.VALUE_POWER[mode] in (1, 2)

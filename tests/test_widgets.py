@@ -23,16 +23,13 @@ SIZE = 96
 
 
 @pytest.fixture(scope="module")
-def mesh():
-    return inkedu.data.load("rock")
+def mesh(rock):
+    return rock
 
 
 @pytest.fixture(scope="module")
-def renderer():
-    from inkedu import InkRenderer
-
-    with InkRenderer(SIZE, SIZE) as r:
-        yield r
+def renderer(r):
+    return r
 
 
 @pytest.fixture
@@ -217,16 +214,16 @@ def test_storm_on_event_loop_is_throttled(viewer, renderer, mesh):
 def test_gain_scales_the_automatic_gain(viewer, renderer, mesh):
     auto = renderer.prepare(mesh, "mean")
     viewer.gain.value = 2.0
-    assert viewer.render_args()["gain"] == pytest.approx(2.0 * auto)
+    assert viewer.render_args()["style"].gain == pytest.approx(2.0 * auto)
     viewer.mode.value = "contour"
-    assert "gain" not in viewer.render_args()
+    assert viewer.render_args()["style"].gain == "auto"  # no pass 2: the style's own
 
 
 def test_extra_style_controls(mesh, renderer):
     from inkedu.widgets import InkViewer
 
     v = InkViewer(mesh, mode="toon", width=SIZE, height=SIZE, renderer=renderer,
-                  controls={"a_g": (0.0, 1.0, 0.05, 0.1)})
+                  controls=["a_g"])
     try:
         before = v.frame().copy()
         v.controls["a_g"].value = 0.6
@@ -270,3 +267,61 @@ def test_orbiting_does_not_resend_the_ramp_preview(viewer):
     viewer.stroke_width.value = min(viewer.stroke_width.max, viewer.stroke_width.value + 0.2)
     viewer.frame()
     assert viewer.ramp_preview.value != preview
+
+
+def test_a_failed_viewer_raises_one_clear_error_and_nothing_else(mesh):
+    """No 'Exception ignored in Widget.__del__' after a bad argument (JupyterLab showed one)."""
+    import gc
+    import sys
+
+    from inkedu.errors import ParameterError
+    from inkedu.widgets import InkViewer
+
+    seen = []
+    old = sys.unraisablehook
+    sys.unraisablehook = lambda u: seen.append(u)
+    try:
+        for kw, match in (({"mode": "watercolour"}, "unknown mode"), ({"stroke_widht": 0.3}, "stroke_width"),
+                          ({"style": "nope"}, "unknown style preset"), ({"controls": ["zz"]}, "zz")):
+            with pytest.raises(ParameterError, match=match):
+                InkViewer(mesh, width=32, height=32, **kw)
+            gc.collect()
+    finally:
+        sys.unraisablehook = old
+    assert not seen, [str(u.exc_value) for u in seen]
+
+
+def test_viewer_takes_a_bundled_name_and_refuses_frames_after_close():
+    from inkedu.errors import BackendError
+    from inkedu.widgets import InkViewer
+
+    v = InkViewer("torus", mode="contour", width=40, height=32)
+    assert len(v.mesh.faces) == 10000 and v.frame().shape == (32, 40, 3)
+    v.close()
+    v.close()
+    with pytest.raises(BackendError, match="closed"):
+        v.frame()
+
+
+def test_style_menu_and_field_controls_come_from_the_style(mesh, renderer):
+    from inkedu import InkStyle
+    from inkedu.widgets import InkViewer
+
+    v = InkViewer(mesh, mode="mean", style="paper", width=SIZE, height=SIZE, renderer=renderer,
+                  controls=["depth_dilution", "suggestive", "combine"])
+    try:
+        assert v.style_choice.value == "paper" and set(v.style_choice.options) >= set(InkStyle.presets())
+        info = InkStyle.field_info("depth_dilution")
+        w = v.controls["depth_dilution"]
+        assert (w.min, w.max) == info.slider and info.doc in w.tooltip
+        assert v.controls["combine"].options == info.choices or tuple(v.controls["combine"].options) == \
+            InkStyle.field_info("combine").choices
+        assert v.ink_style.gain == InkStyle.preset("paper").gain
+        paper_img = v.frame().copy()
+        v.style_choice.value = "line"
+        line_img = v.frame()
+        assert v.stroke_width.value == InkStyle.preset("line").stroke_width
+        assert not np.array_equal(paper_img, line_img)
+        np.testing.assert_array_equal(line_img, renderer.render(mesh, **v.render_args()))
+    finally:
+        v.close()

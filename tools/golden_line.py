@@ -20,7 +20,6 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 GOLDEN = ROOT / "tests" / "data" / "golden_line.json"
 
-MODES = ("toon", "contour", "radial", "mean", "gaussian", "max", "min")
 MESHES = ("sphere", "torus", "ellipsoid", "rock", "mountain", "vase", "rock_150k")
 VIEWS = ((30.0, 20.0), (-60.0, 10.0))
 SIZE = (160, 128)  # width, height: not square, to catch aspect mistakes
@@ -47,6 +46,8 @@ def digest(img) -> str:
 
 
 def cases():
+    from inkedu.modes import NAMES as MODES  # the registry (seven modes when the hashes were made)
+
     for mesh in MESHES:
         for mode in MODES:
             for az, el in VIEWS:

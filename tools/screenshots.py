@@ -33,7 +33,7 @@ def nb1_cartoon(size):
              "GL_LINEAR, 3 tones (Figs. 2, 3)": ToonRamp(3, filter="linear"),
              "8 tones (pencil)": ToonRamp(8, dark=0.45)}
     with InkRenderer(size, size, antialias=True) as r:
-        imgs = [r.render(vase, mode="toon", camera=view, ramp=ramp) for ramp in ramps.values()]
+        imgs = [r.render(vase, mode="toon", camera=view, ramp1=ramp) for ramp in ramps.values()]
     return figures.grid([imgs], [list(ramps)], title="1 · cartoon shading, Eq. (1)")
 
 
@@ -43,7 +43,7 @@ def nb2_pass1(size):
     cam = orbit(rock, azimuth=30, elevation=15)
     ramps = [InkRamp(stroke_width=w, softness=0.1) for w in (0.1, 0.25, 0.4)]
     with InkRenderer(size, size, antialias=True) as r:
-        imgs = [r.render(rock, mode="contour", camera=cam, ramp=ramp) for ramp in ramps]
+        imgs = [r.render(rock, mode="contour", camera=cam, ramp1=ramp) for ramp in ramps]
     return figures.grid([imgs], [[f"stroke_width {ramp.stroke_width}" for ramp in ramps]],
                         title="2 · pass 1: n·v through the ink texture (Fig. 5)")
 

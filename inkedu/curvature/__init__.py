@@ -17,7 +17,10 @@ The pipeline, one module per stage:
 * :mod:`~inkedu.curvature.view` — per view ``n·v``, ``k_r``, ``D_w k_r`` and
   the suggestive-contour test (the CPU reference of the vertex shader);
 * :mod:`~inkedu.curvature.feature` — rtsc's feature size, deterministic;
-* :mod:`~inkedu.curvature.smooth` — optional 1-ring smoothing.
+* :mod:`~inkedu.curvature.smooth` — optional 1-ring smoothing;
+* :class:`Curvature` (in ``_result.py``) — the immutable result, with
+  :meth:`~Curvature.per_view`, :meth:`~Curvature.smoothed` and
+  :meth:`~Curvature.from_arrays` for curvature you already have.
 
 Conventions
 -----------
@@ -71,261 +74,30 @@ from __future__ import annotations
 import hashlib
 import threading
 from collections import OrderedDict
-from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..errors import ParameterError
 from . import pipeline
 from ._input import as_arrays
+from ._result import Curvature, scale_length
 from .feature import feature_size_rtsc
 from .view import SUG_THRESH, PerView
-from .view import per_view as _per_view
 
 __all__ = [
     "Curvature",
     "PerView",
     "compute",
     "clear_cache",
+    "scale_length",
     "CACHE_SIZE",
-    "MODES",
     "SUG_THRESH",
 ]
-
-#: mode names accepted by :meth:`Curvature.value`
-MODES = ("mean", "gaussian", "max", "min")
-_ALIASES = {"k_max": "max", "k_min": "min", "kmax": "max", "kmin": "min",
-            "mean_curvature": "mean", "gauss": "gaussian"}
 
 #: how many results :func:`compute` keeps (least recently used are dropped)
 CACHE_SIZE = 8
 _CACHE: OrderedDict = OrderedDict()
 _LOCK = threading.Lock()
 _TRIMESH_KEY = "inkedu_curvature"
-
-
-def _readonly(a):
-    a = np.ascontiguousarray(a)
-    a.flags.writeable = False
-    return a
-
-
-@dataclass(frozen=True, eq=False)
-class Curvature:
-    """Per-vertex curvature of a triangle mesh (immutable).
-
-    Build it with :func:`compute`.  All arrays are float64, read-only, and
-    indexed like the mesh's vertices.
-
-    Attributes
-    ----------
-    vertices : (n, 3) float
-        The positions it was computed from.
-    faces : (m, 3) int
-        The triangles it was computed from.
-    normals : (n, 3) float
-        Unit vertex normals (Max weights).
-    point_areas : (n,) float
-        Mixed Voronoi area per vertex.
-    k_max, k_min : (n,) float
-        Principal curvatures, ``k_max >= k_min``; sphere of radius R: +1/R.
-    dir_max, dir_min : (n, 3) float
-        Unit principal directions; ``dir_min = normal × dir_max``.
-    mean : (n,) float
-        ``(k_max + k_min) / 2``.
-    gaussian : (n,) float
-        ``k_max * k_min``.
-    dcurv : (n, 4) float
-        Curvature-derivative tensor in the ``(dir_max, dir_min)`` frame
-        (see the package docstring).
-    feature_size : float
-        rtsc's feature size (a length; :mod:`inkedu.curvature.feature`).
-    n_dropped_faces : int
-        Faces whose fit was degenerate and contributed nothing.
-    """
-
-    vertices: np.ndarray
-    faces: np.ndarray
-    normals: np.ndarray
-    point_areas: np.ndarray
-    k_max: np.ndarray
-    k_min: np.ndarray
-    dir_max: np.ndarray
-    dir_min: np.ndarray
-    mean: np.ndarray
-    gaussian: np.ndarray
-    dcurv: np.ndarray
-    feature_size: float
-    n_dropped_faces: int = 0
-    _aux: dict = field(default_factory=dict, init=False, repr=False, compare=False)
-
-    def __post_init__(self):
-        for name in ("vertices", "faces", "normals", "point_areas", "k_max", "k_min",
-                     "dir_max", "dir_min", "mean", "gaussian", "dcurv"):
-            object.__setattr__(self, name, _readonly(getattr(self, name)))
-
-    # ----------------------------------------------------------- basics
-    def __len__(self):
-        return len(self.k_max)
-
-    def __repr__(self):
-        return (f"Curvature(n_vertices={len(self)}, n_faces={len(self.faces)}, "
-                f"feature_size={self.feature_size:.6g})")
-
-    def _soa(self):
-        """Contiguous component arrays for :func:`inkedu.curvature.view.per_view`."""
-        soa = self._aux.get("soa")
-        if soa is None:
-            c = np.ascontiguousarray
-            soa = {}
-            for key, arr in (("p", self.vertices), ("n", self.normals),
-                             ("x", self.dir_max), ("y", self.dir_min)):
-                for i, ax in enumerate("xyz"):
-                    soa[key + ax] = c(arr[:, i])
-            soa["k1"], soa["k2"] = self.k_max, self.k_min
-            for i in range(4):
-                soa[f"c{i}"] = c(self.dcurv[:, i])
-            self._aux["soa"] = soa
-        return soa
-
-    def _edges(self):
-        from .smooth import ring_edges
-
-        e = self._aux.get("edges")
-        if e is None:
-            e = self._aux["edges"] = ring_edges(self.faces, len(self))
-        return e
-
-    # ----------------------------------------------------------- per view
-    def per_view(self, camera_position, sug_thresh=SUG_THRESH, smooth=0):
-        """View-dependent fields for a camera position.
-
-        Parameters
-        ----------
-        camera_position : (3,) float
-            The eye, in mesh coordinates.
-        sug_thresh : float, default 0.01
-            rtsc's suggestive-contour threshold; the test subtracts
-            ``sug_thresh / feature_size²``.
-        smooth : int, default 0
-            1-ring smoothing iterations applied to ``kr`` and ``dwkr``
-            (rtsc's optional smoothing; see :mod:`inkedu.curvature.smooth`)
-            before ``sc_test`` is formed.  Off by default.
-
-        Returns
-        -------
-        PerView
-            ``ndotv``, ``kr``, ``dwkr``, ``sc_test``, ``sin2theta``, each
-            ``(n,)`` float64.  The formulas and what degenerate views give
-            are in :mod:`inkedu.curvature.view`.
-
-        Examples
-        --------
-        >>> import trimesh
-        >>> from inkedu import curvature
-        >>> curv = curvature.compute(trimesh.creation.icosphere(3))
-        >>> v = curv.per_view((0, 0, 5))
-        >>> bool(abs(v.kr - 1.0).max() < 0.05)
-        True
-        """
-        pv = _per_view(self._soa(), camera_position, self.feature_size, sug_thresh)
-        smooth = int(smooth)
-        if smooth < 0:
-            raise ParameterError("smooth must be >= 0")
-        if smooth == 0:
-            return pv
-        S = self._aux.get("smoother")
-        if S is None:
-            from .smooth import scalar_smoother
-
-            S = self._aux["smoother"] = scalar_smoother(self.normals, self.point_areas,
-                                                        self._edges())
-        kr, dwkr = np.array(pv.kr), np.array(pv.dwkr)
-        for _ in range(smooth):
-            kr, dwkr = S @ kr, S @ dwkr
-        from .view import NDOTV_EPS
-
-        nd = pv.ndotv
-        nv_safe = np.where(nd < 0.0, np.minimum(nd, -NDOTV_EPS), np.maximum(nd, NDOTV_EPS))
-        sc = dwkr / nv_safe - pv.sug_thresh / self.feature_size**2
-        return PerView(pv.camera_position, pv.ndotv, _readonly(kr), _readonly(dwkr),
-                       _readonly(sc), pv.sin2theta, pv.feature_size, pv.sug_thresh)
-
-    # ----------------------------------------------------------- scalars
-    def scale_free(self, name):
-        """A curvature field made dimensionless with the feature size.
-
-        Parameters
-        ----------
-        name : {"k_max", "k_min", "mean", "gaussian"}
-            Curvatures (1/length) are multiplied by ``feature_size``, the
-            Gaussian curvature (1/length²) by ``feature_size²``.
-
-        Returns
-        -------
-        (n,) float
-        """
-        fs = self.feature_size
-        if name in ("k_max", "k_min", "mean"):
-            return getattr(self, name) * fs
-        if name == "gaussian":
-            return self.gaussian * (fs * fs)
-        raise ParameterError(
-            f"unknown curvature field {name!r}; use 'k_max', 'k_min', 'mean' or 'gaussian'")
-
-    def value(self, mode, scale_free=True):
-        """The per-vertex scalar for a view-independent rendering mode.
-
-        Parameters
-        ----------
-        mode : {"mean", "gaussian", "max", "min"}
-            The paper's §3 modes (``"k_max"``/``"k_min"`` are accepted too).
-        scale_free : bool, default True
-            Multiply by ``feature_size`` (``feature_size²`` for
-            ``"gaussian"``) so that one set of ramp parameters suits any mesh.
-
-        Returns
-        -------
-        (n,) float
-        """
-        m = _ALIASES.get(mode, mode)
-        field_name = {"mean": "mean", "gaussian": "gaussian", "max": "k_max", "min": "k_min"}.get(m)
-        if field_name is None:
-            raise ParameterError(f"unknown curvature mode {mode!r}; use one of {MODES}")
-        return self.scale_free(field_name) if scale_free else getattr(self, field_name)
-
-    # ----------------------------------------------------------- smoothing
-    def smoothed(self, iterations=1):
-        """A new :class:`Curvature` with 1-ring smoothed tensors.
-
-        Curvature and derivative tensors are averaged over the 1-ring
-        (area and normal weighted, as rtsc's ``diffuse_curv`` /
-        ``diffuse_dcurv``), ``iterations`` times, then re-diagonalised;
-        normals, areas and the feature size are kept.
-
-        Parameters
-        ----------
-        iterations : int, default 1
-
-        Returns
-        -------
-        Curvature
-        """
-        iterations = int(iterations)
-        if iterations < 0:
-            raise ParameterError("iterations must be >= 0")
-        if iterations == 0:
-            return self
-        from .smooth import smooth_tensors
-
-        dmax, dmin, kmax, kmin, dc = smooth_tensors(
-            self.normals, self.point_areas, self.dir_max, self.dir_min,
-            self.k_max, self.k_min, self.dcurv, self._edges(), iterations)
-        return Curvature(
-            vertices=self.vertices, faces=self.faces, normals=self.normals,
-            point_areas=self.point_areas, k_max=kmax, k_min=kmin,
-            dir_max=dmax, dir_min=dmin, mean=0.5 * (kmax + kmin), gaussian=kmax * kmin,
-            dcurv=dc, feature_size=self.feature_size, n_dropped_faces=self.n_dropped_faces)
 
 
 # ---------------------------------------------------------------- compute

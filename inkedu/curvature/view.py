@@ -45,8 +45,19 @@ Degenerate views, decided here and mirrored by the shader:
   (times the side of the contour the vertex is on).
 
 The scale-free forms the renderer maps to texture coordinates are
-``kr · feature_size`` and ``dwkr · feature_size²``
-(:meth:`PerView.scale_free`).
+``kr · R`` and ``dwkr · R²`` with ``R`` the mesh's bounding-sphere radius
+(:func:`inkedu.curvature.scale_length`, :meth:`PerView.scale_free`); the
+feature size enters only the suggestive-contour threshold.
+
+The vertex shader ``inkedu/render/shaders/ink.vert`` evaluates exactly these
+lines (in float32); a test compares the two pixel by pixel.
+
+Examples
+--------
+>>> import numpy as np
+>>> from inkedu.curvature.view import ndotv
+>>> float(ndotv(np.zeros((1, 3)), np.array([[0.0, 0.0, 1.0]]), (0.0, 0.0, 5.0))[0])
+1.0
 """
 
 from __future__ import annotations
@@ -57,7 +68,7 @@ import numpy as np
 
 from ..errors import ParameterError
 
-__all__ = ["SIN2_EPS", "NDOTV_EPS", "SUG_THRESH", "PerView", "per_view"]
+__all__ = ["SIN2_EPS", "NDOTV_EPS", "SUG_THRESH", "PerView", "per_view", "ndotv"]
 
 #: ``sin²θ`` below which the tangent view direction ``w`` is treated as undefined.
 SIN2_EPS = 1e-12
@@ -94,6 +105,8 @@ class PerView:
         ``|w|² = 1 − ndotv²``, the squared sine of the view angle.
     feature_size : float
     sug_thresh : float
+    length : float
+        ``R``, the length that makes the fields scale-free.
     """
 
     camera_position: np.ndarray
@@ -104,6 +117,7 @@ class PerView:
     sin2theta: np.ndarray
     feature_size: float
     sug_thresh: float
+    length: float = 1.0
 
     @property
     def scthresh(self) -> float:
@@ -111,22 +125,24 @@ class PerView:
         return self.sug_thresh / self.feature_size**2
 
     def scale_free(self, name: str) -> np.ndarray:
-        """``kr · feature_size`` or ``dwkr · feature_size²`` (dimensionless).
+        """``kr · R`` or ``dwkr · R²`` (dimensionless; ``R`` = :attr:`length`).
+
+        These are the values the renderer maps to texture coordinates.
 
         Parameters
         ----------
         name : {"kr", "dwkr", "sc_test"}
-            ``sc_test`` is scaled like ``dwkr`` (``· feature_size²``).
+            ``sc_test`` is scaled like ``dwkr`` (``· R²``).
         """
-        fs = self.feature_size
+        r = self.length
         if name == "kr":
-            return self.kr * fs
+            return self.kr * r
         if name in ("dwkr", "sc_test"):
-            return getattr(self, name) * (fs * fs)
+            return getattr(self, name) * (r * r)
         raise ParameterError(f"unknown per-view field {name!r}; use 'kr', 'dwkr' or 'sc_test'")
 
 
-def per_view(soa, camera_position, feature_size, sug_thresh=SUG_THRESH):
+def per_view(soa, camera_position, feature_size, sug_thresh=SUG_THRESH, length=1.0):
     """Evaluate the per-view formulas (module docstring) for all vertices.
 
     Parameters
@@ -135,37 +151,22 @@ def per_view(soa, camera_position, feature_size, sug_thresh=SUG_THRESH):
         Contiguous per-vertex component arrays: ``px py pz`` (position),
         ``nx ny nz`` (normal), ``xx xy xz`` (dir_max), ``yx yy yz``
         (dir_min), ``k1 k2`` and ``c0 c1 c2 c3``.
-    camera_position : (3,) float
+    camera_position : (3,) float or inkedu.Camera
     feature_size : float
     sug_thresh : float
+    length : float
+        ``R`` for :meth:`PerView.scale_free`.
 
     Returns
     -------
     PerView
     """
-    try:
-        cam = np.asarray(camera_position, dtype=np.float64).reshape(-1)
-    except (TypeError, ValueError) as exc:
-        raise ParameterError(
-            f"camera_position must be 3 finite numbers, got {camera_position!r}") from exc
-    if cam.shape != (3,) or not np.all(np.isfinite(cam)):
-        raise ParameterError(
-            f"camera_position must be 3 finite numbers, got {camera_position!r}")
+    cam = _camera_position(camera_position)
     sug_thresh = float(sug_thresh)
     if not np.isfinite(sug_thresh):
         raise ParameterError("sug_thresh must be finite")
     g = soa
-    dx = cam[0] - g["px"]
-    dy = cam[1] - g["py"]
-    dz = cam[2] - g["pz"]
-    ln = np.sqrt(dx * dx + dy * dy + dz * dz)
-    at_eye = ~(ln > 0.0)
-    inv = 1.0 / np.where(at_eye, 1.0, ln)
-    dx *= inv
-    dy *= inv
-    dz *= inv
-    if at_eye.any():  # camera exactly at a vertex: look along its normal
-        dx[at_eye], dy[at_eye], dz[at_eye] = g["nx"][at_eye], g["ny"][at_eye], g["nz"][at_eye]
+    dx, dy, dz = _unit_view(g, cam)
     ndotv = dx * g["nx"] + dy * g["ny"] + dz * g["nz"]
     u = dx * g["xx"] + dy * g["xy"] + dz * g["xz"]
     s = dx * g["yx"] + dy * g["yy"] + dz * g["yz"]
@@ -194,4 +195,53 @@ def per_view(soa, camera_position, feature_size, sug_thresh=SUG_THRESH):
         sin2theta=_readonly(sin2),
         feature_size=float(feature_size),
         sug_thresh=sug_thresh,
+        length=float(length),
     )
+
+
+def _camera_position(camera_position) -> np.ndarray:
+    position = getattr(camera_position, "position", camera_position)  # an inkedu.Camera too
+    try:
+        cam = np.asarray(position, dtype=np.float64).reshape(-1)
+    except (TypeError, ValueError) as exc:
+        raise ParameterError(
+            f"camera_position must be 3 finite numbers, got {camera_position!r}") from exc
+    if cam.shape != (3,) or not np.all(np.isfinite(cam)):
+        raise ParameterError(
+            f"camera_position must be 3 finite numbers, got {camera_position!r}")
+    return cam
+
+
+def _unit_view(g, cam):
+    """Unit vectors vertex → eye, components (the normal where the eye sits on a vertex)."""
+    dx = cam[0] - g["px"]
+    dy = cam[1] - g["py"]
+    dz = cam[2] - g["pz"]
+    ln = np.sqrt(dx * dx + dy * dy + dz * dz)
+    at_eye = ~(ln > 0.0)
+    inv = 1.0 / np.where(at_eye, 1.0, ln)
+    dx *= inv
+    dy *= inv
+    dz *= inv
+    if at_eye.any():  # camera exactly at a vertex: look along its normal
+        dx[at_eye], dy[at_eye], dz[at_eye] = g["nx"][at_eye], g["ny"][at_eye], g["nz"][at_eye]
+    return dx, dy, dz
+
+
+def ndotv(positions, normals, camera_position) -> np.ndarray:
+    """``n · v`` alone (pass 1 of the modes without curvature), as :func:`per_view` computes it.
+
+    Parameters
+    ----------
+    positions, normals : (n, 3) float
+    camera_position : (3,) float or inkedu.Camera
+
+    Returns
+    -------
+    (n,) float64
+    """
+    p = np.asarray(positions, dtype=np.float64)
+    n = np.asarray(normals, dtype=np.float64)
+    g = {"px": p[:, 0], "py": p[:, 1], "pz": p[:, 2], "nx": n[:, 0], "ny": n[:, 1], "nz": n[:, 2]}
+    dx, dy, dz = _unit_view(g, _camera_position(camera_position))
+    return dx * g["nx"] + dy * g["ny"] + dz * g["nz"]

@@ -8,7 +8,7 @@
 //
 // Defines:
 //   PASSES      1: pass 1 only (ramp1 at t1), 2: pass 2 only, 3: both
-//   COMBINE     0: multiply (ink over ink: c1 * c2 / paper), 1: darken (min)
+//   COMBINE_DARKEN  0: multiply (ink over ink: c1 * c2 / paper), 1: darken (min)
 //   SUGGESTIVE  1: draw rtsc suggestive contours (zero crossings of k_r with
 //               sc_test > 0, front-facing) as thin ink lines
 
@@ -29,7 +29,7 @@ uniform float min_stroke_px; // pass 1: at least this many pixels of ink at the 
 // a pixel and the silhouette breaks up. Lowering t1 by min_stroke_px pixels'
 // worth of its screen gradient (fwidth) keeps a stroke at least that wide.
 float pass1_coord() {
-#if MODE == 0
+#if defined(MODE_TOON)
     return v_tex.x;
 #else
     return v_tex.x - min_stroke_px * fwidth(v_tex.x);
@@ -46,7 +46,7 @@ void main() {
 #else
     vec3 c1 = texture(ramp1, vec2(v_tex.z, pass1_coord())).rgb;
     vec3 c2 = texture(ramp2, v_tex.zy).rgb;
-#if COMBINE == 1
+#if COMBINE_DARKEN
     vec3 c = min(c1, c2);
 #else
     vec3 c = c1 * c2 / max(paper, vec3(1.0 / 255.0));

@@ -7,12 +7,20 @@
 //   pass 1:  t1 = L.n = n.v  (light at the eye)          -> v of ramp 1
 //   pass 2:  t2 = clamp(offset + gain * value)           -> v of ramp 2
 // with value = D_w k_r (radial) or a precomputed curvature, scale-free.
-// Formulas: rtsc's compute_perview, mirrored line by line by
-// inkedu.shading.per_view (the NumPy reference).
+// CPU references, line by line: the per-view terms are
+// inkedu.curvature.view.per_view (rtsc's compute_perview), map_value is
+// inkedu.shading.map_value, the toon branch inkedu.shading.toon_intensity.
 //
-// Defines (inserted by the adapter after #version):
-//   MODE        0 toon, 1 contour, 2 radial, 3 mean, 4 gaussian, 5 max, 6 min
+// Everything is in model space (inkedu.render.program): positions, the camera
+// and lengths are divided by an exact power of two near the mesh's radius
+// (curvatures multiplied by it), so the float32 numbers here stay near 1 at
+// any mesh scale.  What each attribute and uniform holds: inkedu/render/program.py.
+//
+// Defines (inserted after #version; inkedu.modes names the mode symbols):
+//   MODE_TOON, MODE_CONTOUR, MODE_RADIAL, MODE_MEAN, MODE_GAUSSIAN, MODE_MAX,
+//   MODE_MIN    exactly one is defined: the mode
 //   PERVIEW_CPU 1 when n.v, k_r, D_w k_r, sc_test come from the CPU buffer
+//   SUGGESTIVE  1 when the suggestive-contour overlay needs v_sc3
 
 layout(location = 0) in vec3 position;
 layout(location = 1) in vec3 normal;
@@ -30,12 +38,12 @@ uniform mat4 V;
 uniform mat4 P;
 uniform vec3 cam_pos;
 
-uniform float value_scale;   // R^p: makes the pass-2 value scale-free
+uniform float value_scale;   // (R/s)^p: makes the model-space pass-2 value scale-free
 uniform float gain;          // t2 = clamp(offset + gain * value)
 uniform float offset;
 uniform float dead_zone;     // |gain*value| <= dead_zone -> paper
 uniform float fade;          // ink fades in over (dead_zone, dead_zone + fade]
-uniform float sc_thresh;     // sug_thresh / feature_size^2
+uniform float sc_thresh;     // sug_thresh / feature_size^2 (model units)
 uniform float depth_dilution;// u = depth_dilution * normalised depth
 uniform vec2 depth_range;    // distances mapped to u = 0 and u = 1
 // toon (Eq. 1): C = a_g a_m + a_l a_m + max(L.n, 0) d_l d_m
@@ -109,21 +117,21 @@ void main() {
 #endif
 
     float value = 0.0;
-#if MODE == 2
+#if defined(MODE_RADIAL)
     value = dwkr;
-#elif MODE == 3
+#elif defined(MODE_MEAN)
     value = 0.5 * (k1 + k2);
-#elif MODE == 4
+#elif defined(MODE_GAUSSIAN)
     value = k1 * k2;
-#elif MODE == 5
+#elif defined(MODE_MAX)
     value = k1;
-#elif MODE == 6
+#elif defined(MODE_MIN)
     value = k2;
 #endif
     value *= value_scale;
 
     float t1;
-#if MODE == 0
+#if defined(MODE_TOON)
     vec3 L = light_at_eye != 0 ? v : normalize(light_pos - wp);
     float ndotl = dot(n, L);
     float c = toon_coef.x * toon_mat.x + toon_coef.y * toon_mat.x
