@@ -38,7 +38,7 @@ _LAZY = {
 }
 _SUBMODULES = {
     "curvature", "data", "mesh", "shapes", "ramp", "shading", "camera", "render",
-    "benchmark", "teaching",
+    "benchmark", "teaching", "batch",
     "figures", "widgets", "cli", "errors",
 }
 

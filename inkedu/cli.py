@@ -8,6 +8,7 @@
     inkedu ramps MESH --mode mean -o ramps.png
     inkedu turntable MESH --mode mean --frames 72 -o spin.gif      (or .mp4)
     inkedu bench [--meshes torus,rock_150k] [--modes radial,mean]
+    inkedu batch models/ extra/*.obj -o drawings --modes radial,mean --views 8
     inkedu demo [-o out/demo_compare.png]
 
 ``MESH`` is a mesh file (anything trimesh reads: OBJ, PLY, STL, OFF, GLB...)
@@ -341,6 +342,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--json", action="store_true", help="print the rows as JSON instead of a table")
     _common(p, sub=True)
 
+    _batch_parser(sub)
+
     p = sub.add_parser("demo", help="the main demo: a bundled mesh in every mode", epilog=_EPILOG,
                        description=f"Render a bundled mesh ({DEMO_MESH}) in every mode into one "
                                    f"comparison figure (default {DEMO_OUTPUT}) and print its path.")
@@ -349,6 +352,39 @@ def build_parser() -> argparse.ArgumentParser:
     _output(p, default=DEMO_OUTPUT, what=f"figure file (default: {DEMO_OUTPUT})")
     _common(p, sub=True)
     return parser
+
+
+def _batch_parser(sub):
+    """``inkedu batch``: many meshes x views x modes x styles on dask (see inkedu.batch)."""
+    p = sub.add_parser(
+        "batch", help="render a collection of meshes on all cores or a dask cluster", epilog=_EPILOG,
+        description="Render every mesh x style x mode x view to OUTDIR/<mesh>/<style>_<mode>_az<A>_el<E>.png "
+                    "with a manifest (one row per image). A rerun skips what the manifest has and "
+                    "redoes what failed. Exit status: 0 all images ok, 1 some failed, 2 usage error.")
+    p.add_argument("inputs", metavar="INPUT", nargs="+",
+                   help="mesh files, folders (searched recursively), globs or bundled mesh names")
+    p.add_argument("-o", "--output", type=Path, required=True, metavar="OUTDIR", help="output folder")
+    p.add_argument("--modes", type=_mode_list, default=["radial"], metavar="M1,M2,...",
+                   help="modes, comma separated, or 'all' (default: radial)")
+    p.add_argument("--styles", type=_name_list, default=["line"], metavar="S1,S2,...",
+                   help="styles, comma separated (default: line)")
+    v = p.add_mutually_exclusive_group()
+    v.add_argument("--views", type=_int_in(1, 3600, "--views"), default=None, metavar="N",
+                   help="N azimuths evenly spaced from 30 degrees, at elevation 20")
+    v.add_argument("--view", type=_view, action="append", default=None, metavar="AZ,EL[,D]",
+                   help="a camera view, repeatable (default: 30,20)")
+    p.add_argument("-s", "--size", type=_size, default=512, metavar="N|WxH",
+                   help="image size in pixels (default: 512)")
+    w = p.add_mutually_exclusive_group()
+    w.add_argument("--workers", type=_int_in(1, 4096, "--workers"), default=None, metavar="N",
+                   help="worker processes of the local cluster (default: one per core)")
+    w.add_argument("--scheduler", default=None, metavar="ADDRESS",
+                   help="use the running dask cluster at ADDRESS (tcp://host:port)")
+    p.add_argument("--manifest", choices=("auto", "csv", "parquet"), default="auto",
+                   help="manifest format (default: parquet when pyarrow is installed, else csv)")
+    p.add_argument("-f", "--force", action="store_true",
+                   help="render every image again, even those the manifest has")
+    _common(p, sub=True)
 
 
 # --------------------------------------------------------------------------
@@ -523,6 +559,20 @@ def _cmd_bench(args) -> int:
     return EXIT_OK
 
 
+def _cmd_batch(args) -> int:
+    from . import batch
+
+    result = batch.render_collection(
+        args.inputs, args.output, modes=args.modes, styles=args.styles,
+        views=args.views if args.views is not None else args.view, size=args.size,
+        workers=args.workers, scheduler=args.scheduler, force=args.force,
+        progress=_progress(args), manifest=args.manifest)
+    for line in result.summary().splitlines():
+        print(f"inkedu batch: {line}", file=sys.stderr)
+    print(os.fspath(result.manifest))
+    return EXIT_RUNTIME if result.failed else EXIT_OK
+
+
 def _cmd_demo(args) -> int:
     from . import figures
 
@@ -535,7 +585,8 @@ def _cmd_demo(args) -> int:
 
 _COMMANDS = {
     "render": _cmd_render, "compare": _cmd_compare, "breakdown": _cmd_breakdown,
-    "ramps": _cmd_ramps, "turntable": _cmd_turntable, "bench": _cmd_bench, "demo": _cmd_demo,
+    "ramps": _cmd_ramps, "turntable": _cmd_turntable, "bench": _cmd_bench, "batch": _cmd_batch,
+    "demo": _cmd_demo,
 }
 
 

@@ -38,9 +38,32 @@ import trimesh
 
 from .errors import MeshError
 
-__all__ = ["MeshReport", "load_mesh", "report", "validate_arrays"]
+__all__ = ["MeshReport", "load_mesh", "report", "validate_arrays", "mesh_suffixes"]
 
 _REPORT_KEY = "inkedu_report"
+
+# trimesh mesh formats that hold no triangles (point clouds)
+_POINT_FORMATS = frozenset({"xyz"})
+
+
+def mesh_suffixes() -> frozenset:
+    """File suffixes :func:`load_mesh` reads as triangle meshes, lower case with the dot.
+
+    trimesh's mesh loaders (``.obj``, ``.ply``, ``.stl``, ``.off``, ``.glb``,
+    ``.gltf``, ...) less point-cloud formats; used to pick mesh files out of a
+    folder (``inkedu batch``).  Any file can still be given to
+    :func:`load_mesh` by name: trimesh decides from its content.
+
+    Examples
+    --------
+    >>> from inkedu.mesh import mesh_suffixes
+    >>> {".obj", ".ply", ".stl", ".off"} <= mesh_suffixes()
+    True
+    """
+    from trimesh.exchange.load import mesh_formats
+
+    return frozenset("." + f.lower() for f in mesh_formats()
+                     if f.isalnum() and f.lower() not in _POINT_FORMATS)
 
 
 @dataclass(frozen=True)

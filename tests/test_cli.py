@@ -16,7 +16,7 @@ from inkedu import cli
 from inkedu.cli import main
 
 REPO = Path(__file__).resolve().parents[1]
-COMMANDS = ("render", "compare", "breakdown", "ramps", "turntable", "bench", "demo")
+COMMANDS = ("render", "compare", "breakdown", "ramps", "turntable", "bench", "batch", "demo")
 
 
 def run(capsys, *argv):

@@ -38,7 +38,8 @@ def test_error_family():
 
 DOCUMENTED = ["inkedu.mesh", "inkedu.data", "inkedu.shapes", "inkedu.ramp", "inkedu.shading",
               "inkedu.camera", "inkedu.curvature", "inkedu.curvature.frames", "inkedu.render.backend",
-              "inkedu.render.renderer", "inkedu.figures", "inkedu.cli", "inkedu.benchmark"]
+              "inkedu.render.renderer", "inkedu.figures", "inkedu.cli", "inkedu.benchmark",
+              "inkedu.batch"]
 
 
 @pytest.mark.parametrize("module", DOCUMENTED)
