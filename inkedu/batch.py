@@ -1073,7 +1073,7 @@ def render_collection(inputs, out, *, modes=("radial",), styles=("line",), views
                 finally:
                     t_render = time.perf_counter() - t0
     finally:
-        if state["dirty"] or not manifest_path.exists():
+        if state["dirty"] or (not manifest_path.exists() and manifest_rows()):
             manifest_path = write_manifest()
     rows = [final.get(r.image) or r for r in planned]
     return BatchResult(rows, rendered=state["rendered"], failed=state["failed"], skipped=skipped,
