@@ -699,7 +699,7 @@ def _render_mesh_job(job: dict) -> list[dict]:
             pixels = _render_image(renderer, mesh, img["mode"], cam, img["style"])
             path = out / img["image"]
             path.parent.mkdir(parents=True, exist_ok=True)
-            _write_atomically(path, lambda tmp: figures.save_image(pixels, tmp))
+            _write_atomically(path, lambda tmp, px=pixels: figures.save_image(px, tmp))
             status, error = "ok", ""
         except Exception as exc:  # noqa: BLE001
             status, error = "failed", _error_text(exc)
