@@ -3,6 +3,9 @@
 #   make test   run the test suite (unit, render, notebooks, browser)
 # Each target bootstraps what it needs: Debian GL libraries (apt-get as root,
 # otherwise the exact command is printed) and a .venv with inkedu installed editable.
+# Without apt-get (macOS, other Linux) or with INKEDU_NO_APT=1 the Debian step
+# prints one line and is skipped.  Without make (Windows):
+#   python -m pip install -e ".[test]"; python -m inkedu demo; python -m pytest
 
 PYTHON ?= python3
 VENV   := .venv
@@ -10,7 +13,7 @@ PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.inkedu-installed
 PYTEST_ARGS ?=
 
-.PHONY: demo test lab bench sysdeps-gl sysdeps-browser venv data clean help
+.PHONY: demo test lab bench sysdeps-gl sysdeps-browser sysdeps-test venv data clean help
 
 help:
 	@echo "make demo    render a bundled mesh in every mode -> out/demo_compare.png"
@@ -23,6 +26,10 @@ sysdeps-gl:
 
 sysdeps-browser:
 	@tools/sysdeps.sh browser
+
+# everything the tests use: EGL/OSMesa, Chromium, Xvfb for the pyglet backend
+sysdeps-test:
+	@tools/sysdeps.sh gl browser xvfb
 
 $(STAMP): pyproject.toml
 	@test -x $(PY) || $(PYTHON) -m venv $(VENV)
@@ -38,7 +45,7 @@ demo: sysdeps-gl $(STAMP)
 	$(PY) -m inkedu render rock --mode radial --size 768 --force -o out/demo.png
 	$(PY) -m inkedu compare rock vase --modes all --force -o out/demo_compare.png
 
-test: sysdeps-gl sysdeps-browser $(STAMP)
+test: sysdeps-test $(STAMP)
 	@$(PY) -m pytest $(PYTEST_ARGS); rc=$$?; \
 	if [ $$rc -eq 5 ]; then echo "make test: pytest collected no tests"; exit 0; fi; exit $$rc
 

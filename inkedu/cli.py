@@ -9,6 +9,7 @@
     inkedu turntable MESH --mode mean --frames 72 -o spin.gif      (or .mp4)
     inkedu bench [--meshes torus,rock_150k] [--modes radial,mean]
     inkedu demo [-o out/demo_compare.png]
+    inkedu doctor [--json]
 
 ``MESH`` is a mesh file (anything trimesh reads: OBJ, PLY, STL, OFF, GLB...)
 or the name of a bundled mesh (``inkedu.data.names()``); an existing file
@@ -348,6 +349,14 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("-s", "--size", type=_size, default=320, metavar="N|WxH", help="panel size")
     _output(p, default=DEMO_OUTPUT, what=f"figure file (default: {DEMO_OUTPUT})")
     _common(p, sub=True)
+
+    p = sub.add_parser("doctor", help="what inkedu finds here: platform, OpenGL backends, viewer",
+                       description="Report the platform, Python, the OpenGL backends found (and why "
+                                   "others failed), the GL renderer and version, a test render and "
+                                   "whether the browser viewer can be used; paste it when asking "
+                                   "for help. Exit status 0 when a backend works, 1 otherwise.")
+    p.add_argument("--json", action="store_true", help="print the report as JSON")
+    _common(p, sub=True)
     return parser
 
 
@@ -533,9 +542,16 @@ def _cmd_demo(args) -> int:
     return _save_figure(fig, out, None)
 
 
+def _cmd_doctor(args) -> int:
+    from . import doctor
+
+    return doctor.run(as_json=args.json)
+
+
 _COMMANDS = {
     "render": _cmd_render, "compare": _cmd_compare, "breakdown": _cmd_breakdown,
     "ramps": _cmd_ramps, "turntable": _cmd_turntable, "bench": _cmd_bench, "demo": _cmd_demo,
+    "doctor": _cmd_doctor,
 }
 
 

@@ -136,11 +136,15 @@ def test_ink_textures_clamp_and_no_mipmaps(session):
 
 def test_context_creation_failure_is_a_backend_error(adapter, monkeypatch):
     import pyrender
+    import pyrender.offscreen
 
     def boom(*a, **k):
-        raise RuntimeError("no EGL device (simulated)")
+        raise RuntimeError("no GL context (simulated)")
 
-    monkeypatch.setattr(pyrender, "OffscreenRenderer", boom)
+    # pyrender's OffscreenRenderer (egl, osmesa) and inkedu's own platforms (pyglet,
+    # EGL after fork) both end in pyrender.Renderer
+    monkeypatch.setattr(pyrender.offscreen, "Renderer", boom)
+    monkeypatch.setattr(pyrender, "Renderer", boom)
     with pytest.raises(BackendError, match="simulated"):
         adapter.GLSession(16, 16)
     with pytest.raises(BackendError):

@@ -1,39 +1,64 @@
-"""Pick the headless OpenGL backend, once, before anything imports OpenGL.
+"""Pick the OpenGL backend, once, before anything imports OpenGL.
 
 PyOpenGL binds itself to one window-system library (``PYOPENGL_PLATFORM``) the
 first time ``OpenGL`` is imported, and pyrender's ``OffscreenRenderer`` reads
-the same variable to decide between EGL, OSMesa and pyglet.  Left unset on a
-machine without a display, pyrender falls back to pyglet and dies with
-"Cannot connect to None".  This module is the one place that decides:
+the same variable to decide between EGL, OSMesa and pyglet (unset = pyglet).
+Left to itself on a machine without a display, pyrender picks pyglet and dies
+with "Cannot connect to None".  This module is the one place that decides:
 
-1. if the user set ``PYOPENGL_PLATFORM``, that choice is respected;
-2. otherwise each candidate of ``INKEDU_GL_BACKENDS`` (default ``egl,osmesa``)
-   is probed in a short-lived subprocess (so a broken driver can crash the
-   probe, never the caller), and the first that creates a real OpenGL
-   context wins: EGL is Mesa's llvmpipe on a CPU-only machine and the vendor
-   driver on a GPU machine; OSMesa is Mesa's pure-software fallback;
-3. when none works, :class:`inkedu.BackendError` says which libraries are
-   missing and the one command that installs them.
+1. if the user set ``PYOPENGL_PLATFORM``, that choice is respected (``egl``,
+   ``osmesa``, or a window-system name such as ``glx``, which means pyglet);
+2. otherwise each candidate of ``INKEDU_GL_BACKENDS`` (default: see
+   :func:`default_backends`) is probed in a short-lived subprocess (so a
+   broken driver can crash the probe, never the caller), and the first that
+   creates a real OpenGL context wins:
+
+   * **egl** — headless; Mesa's llvmpipe on a CPU-only Linux machine, the
+     vendor driver on a GPU machine;
+   * **osmesa** — Mesa's pure-software offscreen library;
+   * **pyglet** — a hidden 1×1 window of the desktop's own OpenGL (macOS,
+     Windows, a Linux desktop, or Linux under ``xvfb-run``);
+
+   on Linux the order is EGL → OSMesa → pyglet; on macOS and Windows pyglet
+   comes first;
+3. when none works, :class:`inkedu.BackendError` says, for this operating
+   system, what is missing and how to install it (apt, brew/pip, a driver).
+
+The ink shaders are GLSL ``#version 330 core`` (:func:`required_glsl`): they
+need an OpenGL 3.3 core-profile context or newer.  pyglet is asked for a
+forward-compatible core context, 4.1 first (the newest macOS offers) and 3.3
+otherwise (:data:`PYGLET_CONTEXTS`); EGL asks for 4.1 core, OSMesa for 3.3
+core.
 
 Examples
 --------
 >>> from inkedu.render import backend
->>> backend.select_backend() in ("egl", "osmesa")  # doctest: +SKIP
+>>> backend.select_backend() in backend.KNOWN_BACKENDS  # doctest: +SKIP
 True
 """
 
 from __future__ import annotations
 
 import os
+import re
+import shutil
 import subprocess
 import sys
 import threading
+from pathlib import Path
 
 from ..errors import BackendError
 
 __all__ = [
     "KNOWN_BACKENDS",
     "DEBIAN_PACKAGES",
+    "PYGLET_CONTEXTS",
+    "PYGLET_CONFIG",
+    "SHADER_DIR",
+    "default_backends",
+    "candidates",
+    "platform_choice",
+    "required_glsl",
     "install_hint",
     "probe",
     "available_backends",
@@ -42,14 +67,38 @@ __all__ = [
     "current_backend",
 ]
 
-#: Backends inkedu knows how to probe, in default order of preference.
-KNOWN_BACKENDS = ("egl", "osmesa")
+#: Backends inkedu knows how to probe.
+KNOWN_BACKENDS = ("egl", "osmesa", "pyglet")
 
-#: The Debian/Ubuntu packages that provide each backend.
+#: The Debian/Ubuntu packages that provide each backend (pyglet also needs
+#: ``xvfb`` and ``xauth`` on a machine without a display, see
+#: :func:`install_hint`).
 DEBIAN_PACKAGES = {
     "egl": ("libegl1", "libegl-mesa0", "libgl1-mesa-dri"),
     "osmesa": ("libosmesa6",),
+    "pyglet": ("libgl1", "libglx-mesa0", "libgl1-mesa-dri"),
 }
+
+#: Debian packages that give pyglet a virtual display (``xvfb-run``).
+DEBIAN_XVFB_PACKAGES = ("xvfb", "xauth")
+
+#: The OpenGL (major, minor) versions of the core-profile context pyglet is
+#: asked for, in order: 4.1 is the newest macOS offers (``NSOpenGLProfileVersion4_1Core``),
+#: 3.3 the oldest that compiles GLSL 3.30.
+PYGLET_CONTEXTS = ((4, 1), (3, 3))
+
+#: The rest of pyglet's ``gl.Config``: forward-compatible (macOS gives core
+#: contexts only in that form), a depth buffer, no multisampling (inkedu draws
+#: into its own framebuffer object, never into the hidden window).
+PYGLET_CONFIG = {"forward_compatible": True, "depth_size": 24, "double_buffer": True}
+
+#: Where the ink GLSL files live.
+SHADER_DIR = Path(__file__).resolve().parent / "shaders"
+
+# PyOpenGL platform names that mean "the desktop's window-system GL": with one
+# of them in PYOPENGL_PLATFORM, inkedu renders through pyglet.
+_WINDOW_SYSTEM_PLATFORMS = ("glx", "x11", "linux", "linux2", "posix", "wayland", "xwayland",
+                            "darwin", "nt", "win32")
 
 _PROBE_TIMEOUT_S = 30.0
 
@@ -146,20 +195,121 @@ osm.OSMesaDestroyContext(ctx)
 print("ok OSMesa " + path)
 """
 
-_PROBES = {"egl": _EGL_PROBE, "osmesa": _OSMESA_PROBE}
+# The pyglet probe imports pyglet (not PyOpenGL) and opens the same hidden
+# window the renderer will; it checks the GLSL version the ink shaders need.
+_PYGLET_PROBE = r"""
+import ctypes, os, re, sys
+CONTEXTS = %(contexts)r
+CONFIG = %(config)r
+NEED = %(need)r
+if sys.platform.startswith("linux") and not os.environ.get("DISPLAY"):
+    print("fail no X display (DISPLAY is not set): on a machine without a desktop run under "
+          "xvfb-run -a, or use egl/osmesa"); sys.exit(0)
+try:
+    import pyglet
+except ImportError as exc:
+    print("fail pyglet is not installed (%%s)" %% exc); sys.exit(0)
+pyglet.options["shadow_window"] = False
+try:
+    import pyglet.gl as gl
+    import pyglet.window
+except Exception as exc:
+    print("fail pyglet cannot open the display: %%s: %%s" %% (type(exc).__name__, exc)); sys.exit(0)
+window, errors = None, []
+for major, minor in CONTEXTS:
+    try:
+        config = gl.Config(major_version=major, minor_version=minor, **CONFIG)
+        window = pyglet.window.Window(config=config, visible=False, width=1, height=1)
+        break
+    except Exception as exc:
+        errors.append("%%d.%%d: %%s: %%s" %% (major, minor, type(exc).__name__, exc))
+if window is None:
+    print("fail no OpenGL %%s core context, which the ink shaders (GLSL %%d.%%02d) need: %%s" %% (
+        " or ".join("%%d.%%d" %% c for c in CONTEXTS), NEED[0], NEED[1], "; ".join(errors))); sys.exit(0)
+window.switch_to()
+def text(name):
+    ptr = gl.glGetString(name)
+    return (ctypes.cast(ptr, ctypes.c_char_p).value or b"?").decode("ascii", "replace")
+renderer, version = text(gl.GL_RENDERER), text(gl.GL_VERSION)
+glsl = text(gl.GL_SHADING_LANGUAGE_VERSION)
+window.close()
+m = re.match(r"\s*(\d+)\.(\d+)", glsl)
+have = (int(m.group(1)), int(m.group(2)[:2].ljust(2, "0"))) if m else (0, 0)
+if have < NEED:
+    print("fail %%s gives OpenGL %%s with GLSL %%s; the ink shaders need GLSL %%d.%%02d" %% (
+        renderer, version, glsl, NEED[0], NEED[1])); sys.exit(0)
+print("ok " + renderer)
+"""
 
 _lock = threading.Lock()
 _probe_cache: dict[str, tuple[bool, str]] = {}
 _chosen: str | None = None
 
 
-def install_hint(backends=KNOWN_BACKENDS) -> str:
-    """The one shell command that installs the Debian packages for ``backends``."""
-    pkgs: list[str] = []
-    for b in backends:
-        pkgs.extend(DEBIAN_PACKAGES.get(b, ()))
-    prefix = "" if _is_root() else "sudo "
-    return f"{prefix}apt-get update && {prefix}apt-get install -y " + " ".join(pkgs)
+def _after_fork_in_child() -> None:
+    # a lock held by another thread at fork time would never be released here
+    global _lock
+    _lock = threading.Lock()
+
+
+if hasattr(os, "register_at_fork"):
+    os.register_at_fork(after_in_child=_after_fork_in_child)
+
+
+def default_backends(platform: str | None = None) -> tuple[str, ...]:
+    """The backends tried, in order, when ``INKEDU_GL_BACKENDS`` is not set.
+
+    Parameters
+    ----------
+    platform : str, optional
+        A ``sys.platform`` value; default: this machine's.
+
+    Returns
+    -------
+    tuple of str
+        Linux (and other Unix): ``("egl", "osmesa", "pyglet")``; macOS:
+        ``("pyglet", "osmesa")``; Windows: ``("pyglet",)``.
+    """
+    p = sys.platform if platform is None else platform
+    if p == "darwin":
+        return ("pyglet", "osmesa")
+    if p.startswith(("win32", "cygwin")):
+        return ("pyglet",)
+    return ("egl", "osmesa", "pyglet")
+
+
+def required_glsl() -> tuple[int, int]:
+    """The GLSL version the ink shaders declare, as (major, minor): (3, 30).
+
+    Read from the ``#version`` lines of ``shaders/``; the newest one counts.
+    """
+    need = (0, 0)
+    for f in sorted(SHADER_DIR.glob("*.*")):
+        if f.suffix not in (".vert", ".frag", ".glsl"):
+            continue
+        m = re.match(r"#version\s+(\d)(\d\d)", f.read_text().lstrip())
+        if m:
+            need = max(need, (int(m.group(1)), int(m.group(2))))
+    return need
+
+
+_PROBES = {
+    "egl": _EGL_PROBE,
+    "osmesa": _OSMESA_PROBE,
+    "pyglet": _PYGLET_PROBE % {"contexts": PYGLET_CONTEXTS, "config": PYGLET_CONFIG,
+                               "need": required_glsl()},
+}
+
+
+def _system() -> str:
+    """"debian" (apt-get and dpkg present), "linux" (another Unix), "darwin" or "win32"."""
+    if sys.platform == "darwin":
+        return "darwin"
+    if sys.platform.startswith(("win32", "cygwin")):
+        return "win32"
+    if shutil.which("apt-get") and shutil.which("dpkg-query"):
+        return "debian"
+    return "linux"
 
 
 def _is_root() -> bool:
@@ -169,12 +319,62 @@ def _is_root() -> bool:
         return False
 
 
+_PIP_PYGLET = 'python -m pip install "pyglet>=2.1,<3"'
+
+
+def install_hint(backends=None, *, system: str | None = None) -> str:
+    """What to install so that one of ``backends`` works, for this operating system.
+
+    Parameters
+    ----------
+    backends : sequence of str, optional
+        Default (and when empty): :func:`default_backends` of this machine.
+    system : {"debian", "linux", "darwin", "win32"}, optional
+        Which advice to give; default: this machine's (``"debian"`` where
+        ``apt-get`` and ``dpkg-query`` exist).
+
+    Returns
+    -------
+    str
+        On Debian/Ubuntu one ``apt-get`` command line (as root, or with
+        ``sudo``); elsewhere a short sentence naming what to install and how.
+    """
+    backends = tuple(backends or ()) or default_backends()
+    system = system or _system()
+    if system == "debian":
+        pkgs: list[str] = []
+        for b in backends:
+            extra = DEBIAN_XVFB_PACKAGES if b == "pyglet" and not os.environ.get("DISPLAY") else ()
+            for p in (*DEBIAN_PACKAGES.get(b, ()), *extra):
+                if p not in pkgs:
+                    pkgs.append(p)
+        prefix = "" if _is_root() else "sudo "
+        return f"{prefix}apt-get update && {prefix}apt-get install -y " + " ".join(pkgs)
+    if system == "darwin":
+        return ("macOS has OpenGL 4.1 built in and inkedu reaches it through pyglet, which is "
+                f"installed with inkedu (or: {_PIP_PYGLET}); run Python from a logged-in desktop "
+                "session, not a bare SSH login (no window server). If pip is missing, install "
+                "Python with Homebrew: brew install python")
+    if system == "win32":
+        return ("inkedu renders through pyglet (installed with inkedu, or: "
+                f"{_PIP_PYGLET}), which needs an OpenGL 3.3 driver: install your graphics card's "
+                "driver from Intel, AMD or NVIDIA. In a virtual machine, over Remote Desktop or "
+                "without a GPU, Windows only has OpenGL 1.1: put Mesa's software opengl32.dll "
+                "(https://github.com/pal1000/mesa-dist-win) next to python.exe")
+    what = {"egl": "Mesa's EGL (libEGL.so.1 and the Mesa EGL/DRI drivers)",
+            "osmesa": "Mesa's OSMesa (libOSMesa.so)",
+            "pyglet": "Mesa's GLX (libGL.so.1) and an X display (or xvfb-run)"}
+    needs = "; or ".join(what[b] for b in backends if b in what)
+    return (f"install {needs} from your distribution, e.g. Fedora: sudo dnf install mesa-libEGL "
+            "mesa-libOSMesa mesa-libGL mesa-dri-drivers; Arch: sudo pacman -S mesa")
+
+
 def probe(name: str, *, refresh: bool = False) -> tuple[bool, str]:
     """Check in a subprocess whether backend ``name`` can create a GL context.
 
     Parameters
     ----------
-    name : {"egl", "osmesa"}
+    name : {"egl", "osmesa", "pyglet"}
         Backend to try.
     refresh : bool
         Probe again instead of returning the cached answer.
@@ -194,7 +394,8 @@ def probe(name: str, *, refresh: bool = False) -> tuple[bool, str]:
         if not refresh and name in _probe_cache:
             return _probe_cache[name]
     env = dict(os.environ)
-    env.pop("DISPLAY", None)
+    if name != "pyglet":  # headless backends must not reach for the X server
+        env.pop("DISPLAY", None)
     try:
         done = subprocess.run(
             [sys.executable, "-I", "-c", _PROBES[name]],
@@ -221,16 +422,30 @@ def probe(name: str, *, refresh: bool = False) -> tuple[bool, str]:
     return result
 
 
-def available_backends(candidates=KNOWN_BACKENDS) -> list[str]:
-    """The backends among ``candidates`` that work on this machine."""
-    return [b for b in candidates if probe(b)[0]]
+def available_backends(candidates=None) -> list[str]:
+    """The backends among ``candidates`` (default :func:`default_backends`) that work here."""
+    return [b for b in (candidates or default_backends()) if probe(b)[0]]
 
 
-def _candidates_from_env() -> tuple[str, ...]:
-    raw = os.environ.get("INKEDU_GL_BACKENDS", "")
-    if not raw.strip():
-        return KNOWN_BACKENDS
+def candidates() -> tuple[str, ...]:
+    """The backends :func:`select_backend` tries, in order: ``INKEDU_GL_BACKENDS``
+    (comma-separated) when set, else :func:`default_backends`.
+
+    Raises
+    ------
+    BackendError
+        ``INKEDU_GL_BACKENDS`` names an unknown backend, or none at all (``","``).
+    """
+    raw = os.environ.get("INKEDU_GL_BACKENDS")
+    if raw is None or not raw.strip():
+        return default_backends()
     names = tuple(s.strip().lower() for s in raw.split(",") if s.strip())
+    if not names:
+        raise BackendError(
+            f"INKEDU_GL_BACKENDS={raw!r} names no backend; set it to a comma-separated list of "
+            f"{', '.join(KNOWN_BACKENDS)} (this machine's default is "
+            f"{','.join(default_backends())}), or unset it"
+        )
     unknown = [n for n in names if n not in KNOWN_BACKENDS]
     if unknown:
         raise BackendError(
@@ -240,19 +455,55 @@ def _candidates_from_env() -> tuple[str, ...]:
     return names
 
 
+_env_candidates = candidates  # select_backend's parameter shadows the name
+
+
+def _backend_of_platform(value: str) -> str:
+    """The inkedu backend a user's ``PYOPENGL_PLATFORM`` means."""
+    v = value.strip().lower()
+    if v in ("egl", "osmesa"):
+        return v
+    if v in _WINDOW_SYSTEM_PLATFORMS:
+        return "pyglet"
+    hint = (" (pyglet is inkedu's name, not PyOpenGL's: unset PYOPENGL_PLATFORM and set "
+            "INKEDU_GL_BACKENDS=pyglet)" if v == "pyglet" else "")
+    raise BackendError(
+        f"PYOPENGL_PLATFORM={value!r} is not a platform inkedu can render with{hint}; use egl, "
+        f"osmesa or a window system ({', '.join(_WINDOW_SYSTEM_PLATFORMS[:3])}, darwin, nt), "
+        "or unset it and let inkedu choose"
+    )
+
+
+def platform_choice() -> str | None:
+    """The backend the user's ``PYOPENGL_PLATFORM`` names (None when it is unset).
+
+    ``egl`` and ``osmesa`` are themselves; a window-system name (``glx``,
+    ``x11``, ``wayland``, ``darwin``, ``nt``...) means pyglet.
+
+    Raises
+    ------
+    BackendError
+        For any other value (``pyglet`` included: that is inkedu's name, not PyOpenGL's).
+    """
+    user = os.environ.get("PYOPENGL_PLATFORM", "").strip()
+    return _backend_of_platform(user) if user else None
+
+
 def select_backend(candidates=None) -> str:
-    """Choose the GL backend for this process and set ``PYOPENGL_PLATFORM``.
+    """Choose the GL backend for this process (and set ``PYOPENGL_PLATFORM``).
 
     Parameters
     ----------
     candidates : sequence of str, optional
         Backends to try in order. Default: ``INKEDU_GL_BACKENDS`` from the
-        environment, else ``("egl", "osmesa")``.
+        environment, else :func:`default_backends`.
 
     Returns
     -------
     str
-        The backend in use (``PYOPENGL_PLATFORM``'s value).
+        ``"egl"`` or ``"osmesa"`` (then ``PYOPENGL_PLATFORM`` has that value),
+        or ``"pyglet"`` (then ``PYOPENGL_PLATFORM`` stays unset, which is what
+        pyrender and PyOpenGL read as "the window system's GL").
 
     Raises
     ------
@@ -263,28 +514,30 @@ def select_backend(candidates=None) -> str:
     global _chosen
     if _chosen is not None:
         return _chosen
-    user = os.environ.get("PYOPENGL_PLATFORM", "").strip()
+    user = platform_choice()
     if user:
-        _chosen = user.lower()
+        _chosen = user
         return _chosen
     if candidates is None:
-        candidates = _candidates_from_env()
+        candidates = _env_candidates()
     failures = []
     for name in candidates:
         ok, detail = probe(name)
         if ok:
-            _check_not_imported(name)
-            os.environ["PYOPENGL_PLATFORM"] = name
+            if name != "pyglet":
+                _check_not_imported(name)
+                os.environ["PYOPENGL_PLATFORM"] = name
             _chosen = name
             return name
         failures.append(f"  {name}: {detail}")
     raise BackendError(
-        "inkedu found no working offscreen OpenGL backend (it needs no GPU and no "
-        "display, but it needs Mesa's EGL or OSMesa libraries).\n"
+        "inkedu found no working OpenGL backend (it needs no GPU: Mesa's EGL or OSMesa render "
+        "on the CPU without a display; pyglet uses the desktop's OpenGL).\n"
         + "\n".join(failures)
-        + "\nInstall them with:\n    "
+        + "\nTo fix it:\n    "
         + install_hint(candidates)
-        + "\n(or run `make test` / `make demo`, which install them), then restart Python."
+        + "\n(on Debian/Ubuntu `make test` / `make demo` install the packages), then restart "
+        "Python; `python -m inkedu doctor` shows what was found."
     )
 
 

@@ -27,6 +27,22 @@ killing the others; here the display is terminated only when the last
 context on it is gone, and the context is released before it is destroyed so
 its memory is really freed (200 create/render/close cycles do not grow).
 
+**pyglet** (macOS, Windows, a Linux desktop or ``xvfb-run``): the hidden
+window is opened here with the context :data:`backend.PYGLET_CONTEXTS`
+describes (forward-compatible core 4.1, else 3.3: the ink shaders are GLSL
+3.30), not with pyrender's ``PygletPlatform`` request, and the context is
+released per window system after each operation like EGL's and OSMesa's.
+
+**fork()**: a GL context does not survive ``fork()`` — Mesa's llvmpipe
+rasteriser threads stay behind in the parent and the child waits for them
+forever in ``glReadPixels`` (``multiprocessing``'s default start method on
+Linux).  A session used in a process other than the one that created it
+raises :class:`inkedu.BackendError` (never touching GL, so never hanging).
+A *new* session in a forked child works where it can: EGL opens a fresh
+display (Mesa's surfaceless platform) when the parent's display was alive at
+the fork; OSMesa (one process-wide screen) and pyglet (one X connection)
+refuse with a BackendError that says to use the ``spawn`` start method.
+
 Every GL failure is re-raised as :class:`inkedu.BackendError`.
 """
 
@@ -34,14 +50,17 @@ from __future__ import annotations
 
 import contextlib
 import ctypes
+import os
+import re
+import sys
 import threading
 import types
-from pathlib import Path
 
 import numpy as np
 
 from ..errors import BackendError, InkeduError
-from .backend import ensure_backend
+from . import backend as _backend
+from .backend import SHADER_DIR, ensure_backend
 
 __all__ = [
     "SHADER_DIR",
@@ -52,16 +71,43 @@ __all__ = [
     "gl_errors_as_backend_error",
 ]
 
-#: Where the ink GLSL files live.
-SHADER_DIR = Path(__file__).resolve().parent / "shaders"
-
 #: Attribute location of the per-view buffer of the CPU path (pyrender uses
 #: 0–5 for position, normal, tangent, texcoord_0, texcoord_1, color_0 and 6–9
 #: for the instance matrix).
 PERVIEW_LOCATION = 10
 
 _egl_lock = threading.Lock()
-_egl_display_users: dict[int, int] = {}
+_egl_display_users: dict[int, int] = {}  # EGL display -> live inkedu contexts on it
+_inherited_egl_displays: set[int] = set()  # displays alive in the parent at fork time
+_first_use_pid: dict[str, int] = {}  # backend -> the process that first opened a context
+
+#: EGL_PLATFORM_SURFACELESS_MESA: a second EGL display (own llvmpipe screen).
+_EGL_PLATFORM_SURFACELESS_MESA = 0x31DD
+
+_SPAWN_ADVICE = (
+    "start worker processes with multiprocessing.get_context('spawn') (or 'forkserver'), "
+    "e.g. concurrent.futures.ProcessPoolExecutor(mp_context=multiprocessing.get_context('spawn')), "
+    "or create renderers only inside the workers, never in the parent before it forks"
+)
+
+
+def _after_fork_in_child():
+    """Bookkeeping for a forked child: the parent's EGL displays are unusable
+    here, and locks held by other parent threads at fork time are never freed."""
+    global _egl_lock
+    _egl_lock = threading.Lock()
+    _inherited_egl_displays.update(_egl_display_users)
+    _egl_display_users.clear()
+
+
+if hasattr(os, "register_at_fork"):
+    os.register_at_fork(after_in_child=_after_fork_in_child)
+
+
+def _display_key(display) -> int:
+    if isinstance(display, int):
+        return display
+    return ctypes.cast(display, ctypes.c_void_p).value or 0
 
 
 class gl_errors_as_backend_error:
@@ -251,7 +297,7 @@ def _patch_egl_platform(platform):
     display = getattr(platform, "_egl_display", None)
     if display is None:
         return
-    key = ctypes.cast(display, ctypes.c_void_p).value if not isinstance(display, int) else display
+    key = _display_key(display)
     with _egl_lock:
         _egl_display_users[key] = _egl_display_users.get(key, 0) + 1
 
@@ -278,6 +324,142 @@ def _patch_egl_platform(platform):
     platform.delete_context = types.MethodType(delete_context, platform)
 
 
+def _refuse_inherited_backend(name: str):
+    """Raise when this process is a fork of one that already opened ``name``'s
+    process-wide GL state (OSMesa's screen, pyglet's X connection)."""
+    pid = _first_use_pid.get(name)
+    if pid is not None and pid != os.getpid():
+        raise BackendError(
+            f"this process ({os.getpid()}) was forked from process {pid}, which had already "
+            f"opened {name} OpenGL; {name} cannot open a new context after fork() (rendering "
+            f"would hang). {_SPAWN_ADVICE[0].upper()}{_SPAWN_ADVICE[1:]}."
+        )
+
+
+def _offscreen_renderer(width: int, height: int, platform):
+    """A pyrender ``OffscreenRenderer`` around ``platform`` (what its ``_create``
+    does, with a platform inkedu chose instead of the one it would pick)."""
+    import pyrender
+
+    osr = object.__new__(pyrender.OffscreenRenderer)
+    osr.viewport_width, osr.viewport_height, osr.point_size = width, height, 1.0
+    osr._platform, osr._renderer = platform, None
+    platform.init_context()
+    platform.make_current()
+    osr._renderer = pyrender.Renderer(width, height)
+    return osr
+
+
+class _SurfacelessEGLDevice:
+    """Stands in for pyrender's ``EGLDevice``: Mesa's surfaceless EGL display,
+    a second display with its own screen (and rasteriser threads)."""
+
+    name = "surfaceless"
+
+    def get_display(self):
+        from OpenGL.EGL import EGL_DEFAULT_DISPLAY
+        from pyrender.platforms import egl as pegl
+
+        if pegl._eglGetPlatformDisplayEXT is None:
+            raise BackendError("EGL has no eglGetPlatformDisplayEXT")
+        return pegl._eglGetPlatformDisplayEXT(_EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, None)
+
+
+def _egl_platform_for_this_process(width: int, height: int):
+    """None (pyrender's default EGL device will do), or an EGL platform on a
+    display this process can use when the default one was inherited through
+    fork() alive."""
+    if not _inherited_egl_displays:
+        return None
+    from pyrender.platforms import egl as pegl
+
+    device = pegl.get_device_by_index(int(os.environ.get("EGL_DEVICE_ID", "0")))
+    if _display_key(device.get_display()) not in _inherited_egl_displays:
+        return None
+    fresh = _SurfacelessEGLDevice()
+    display = fresh.get_display()
+    if not _display_key(display) or _display_key(display) in _inherited_egl_displays:
+        raise BackendError(
+            f"this process ({os.getpid()}) was forked while its parent held EGL contexts, and "
+            "EGL offers no second display here to open a fresh one (rendering on the inherited "
+            f"one would hang). {_SPAWN_ADVICE[0].upper()}{_SPAWN_ADVICE[1:]}."
+        )
+    return pegl.EGLPlatform(width, height, device=fresh)
+
+
+def _pyglet_platform(width: int, height: int):
+    """pyrender's ``PygletPlatform`` asking for the core context the ink shaders need."""
+    from pyrender.platforms.pyglet_platform import PygletPlatform
+
+    class InkPygletPlatform(PygletPlatform):
+        def init_context(self):
+            if sys.platform.startswith("linux") and not os.environ.get("DISPLAY"):
+                raise BackendError("pyglet needs an X display and DISPLAY is not set; "
+                                   "run under xvfb-run -a, or use egl/osmesa")
+            import pyglet
+
+            pyglet.options["shadow_window"] = False
+            if sys.platform.startswith(("linux", "freebsd", "openbsd", "netbsd")):
+                from pyglet.libs.x11 import xlib
+
+                xlib.XInitThreads()  # the context is used from Jupyter's comm threads too
+            import pyglet.gl as gl
+            import pyglet.window
+
+            errors = []
+            self._window = None
+            for major, minor in _backend.PYGLET_CONTEXTS:
+                try:
+                    config = gl.Config(major_version=major, minor_version=minor, **_backend.PYGLET_CONFIG)
+                    self._window = pyglet.window.Window(config=config, visible=False, resizable=False,
+                                                        width=1, height=1)
+                    break
+                except Exception as exc:  # NoSuchConfigException, ContextException
+                    errors.append(f"{major}.{minor}: {type(exc).__name__}: {exc}")
+            if self._window is None:
+                need = "%d.%02d" % _backend.required_glsl()
+                raise BackendError(
+                    "pyglet could not open an OpenGL core context of version "
+                    + " or ".join("%d.%d" % c for c in _backend.PYGLET_CONTEXTS)
+                    + f" (the ink shaders need GLSL {need}): " + "; ".join(errors)
+                    + ". " + _backend.install_hint(("pyglet",))
+                )
+
+    return InkPygletPlatform(width, height)
+
+
+def _release_pyglet(platform):
+    """Make the pyglet window's context current nowhere (per window system)."""
+    window = getattr(platform, "_window", None)
+    if window is None:
+        return
+    import pyglet.gl as gl
+
+    if sys.platform == "darwin":
+        from pyglet.libs.darwin import cocoapy
+
+        cocoapy.ObjCClass("NSOpenGLContext").clearCurrentContext()
+    elif sys.platform.startswith(("win32", "cygwin")):
+        from pyglet.gl import wgl
+
+        wgl.wglMakeCurrent(None, None)
+    else:
+        from pyglet.gl import glx
+
+        glx.glXMakeContextCurrent(window.context.x_display, 0, 0, None)
+    # pyglet skips wglMakeCurrent when it thinks the context is still current
+    gl.current_context = None
+
+
+def _no_gl_call(*args, **kwargs):
+    """Stands in for pyrender's delete methods on a context inherited through fork()."""
+
+
+def _version_tuple(text: str) -> tuple[int, int]:
+    m = re.match(r"\s*(?:OpenGL ES GLSL ES |OpenGL )?(\d+)\.(\d+)", text or "")
+    return (int(m.group(1)), int(m.group(2)[:2].ljust(2, "0"))) if m else (0, 0)
+
+
 class GLSession:
     """One pyrender offscreen context, patched for ink rendering.
 
@@ -294,7 +476,13 @@ class GLSession:
         The inner renderer (its program cache is an :class:`InkProgramCache`).
     programs : InkProgramCache
     backend : str
-        ``"egl"`` or ``"osmesa"``.
+        ``"egl"``, ``"osmesa"`` or ``"pyglet"``.
+
+    Raises
+    ------
+    BackendError
+        No backend works, the context is older than GLSL 3.30, or this
+        process is a fork of one whose GL state cannot be reopened here.
     """
 
     def __init__(self, width: int, height: int, antialias: bool = False):
@@ -303,10 +491,12 @@ class GLSession:
         self.antialias = bool(antialias)
         self._want_depth = False
         self._closed = True
+        self._osr = None
+        self._pid = os.getpid()
+        self._lock = threading.RLock()
+        self._bound_depth = 0
         try:
-            import pyrender
-
-            self._osr = pyrender.OffscreenRenderer(self.width, self.height)
+            self._osr = self._open_context()
         except InkeduError:
             raise
         except Exception as exc:
@@ -326,9 +516,53 @@ class GLSession:
         self.renderer._ink_want_depth = False
         self.renderer._ink_post_draw = None
         self._buffers: dict[int, tuple[int, int]] = {}  # id(primitive) -> (buffer id, size)
-        self._lock = threading.RLock()
-        self._bound_depth = 0
+        try:
+            self._check_glsl()
+        except BaseException:
+            self.close()
+            raise
         self.release()  # the creating thread does not keep the context
+
+    def _open_context(self):
+        import pyrender
+
+        if self.backend in ("osmesa", "pyglet"):
+            _refuse_inherited_backend(self.backend)
+            _first_use_pid.setdefault(self.backend, os.getpid())
+        if self.backend == "pyglet":
+            return _offscreen_renderer(self.width, self.height, _pyglet_platform(self.width, self.height))
+        if self.backend == "egl":
+            platform = _egl_platform_for_this_process(self.width, self.height)
+            if platform is not None:
+                return _offscreen_renderer(self.width, self.height, platform)
+        return pyrender.OffscreenRenderer(self.width, self.height)
+
+    def _check_glsl(self):
+        need = _backend.required_glsl()
+        info = self.gl_info()
+        if _version_tuple(info["glsl"]) < need:
+            raise BackendError(
+                f"the {self.backend} OpenGL context ({info['renderer']}, OpenGL {info['version']}) "
+                f"offers GLSL {info['glsl']}, but the ink shaders need GLSL {need[0]}.{need[1]:02d} "
+                f"(an OpenGL {need[0]}.{need[1] // 10} core context). "
+                + _backend.install_hint((self.backend,))
+            )
+
+    # ------------------------------------------------------------------ fork
+    @property
+    def forked(self) -> bool:
+        """True in a process forked from the one that created this session."""
+        return os.getpid() != self._pid
+
+    def _refuse_if_forked(self):
+        if self.forked:
+            again = ("Create a new InkRenderer in this process (EGL opens a fresh display), or: "
+                     if self.backend == "egl" else "")
+            raise BackendError(
+                f"this renderer's OpenGL context was created in process {self._pid}, and this "
+                f"process ({os.getpid()}) is a fork of it: a GL context cannot be used after "
+                f"fork() (it would hang). {again}{_SPAWN_ADVICE[0].upper()}{_SPAWN_ADVICE[1:]}."
+            )
 
     # ------------------------------------------------------------------ context
     @contextlib.contextmanager
@@ -341,7 +575,10 @@ class GLSession:
         comm subshells), so every public operation of :class:`InkRenderer`
         runs inside ``bound()``: a lock serialises threads, the context is
         made current on entry and released on exit.  Nested use is cheap.
+        In a forked child it raises :class:`BackendError` before taking the
+        lock (another parent thread may have held it at the fork).
         """
+        self._refuse_if_forked()
         with self._lock:
             self._bound_depth += 1
             try:
@@ -355,9 +592,10 @@ class GLSession:
 
     def release(self):
         """Make the context not current on the calling thread (pyrender's
-        ``make_uncurrent`` does nothing, so it is done here per platform)."""
+        ``make_uncurrent`` does nothing for EGL and OSMesa, so it is done here
+        per platform)."""
         platform = self._osr._platform if self._osr is not None else None
-        if platform is None:
+        if platform is None or self.forked:
             return
         with gl_errors_as_backend_error("releasing the context"):
             if self.backend == "egl" and getattr(platform, "_egl_display", None) is not None:
@@ -369,6 +607,8 @@ class GLSession:
                 from OpenGL.osmesa import OSMesaMakeCurrent
 
                 OSMesaMakeCurrent(None, None, GL.GL_UNSIGNED_BYTE, 0, 0)
+            elif self.backend == "pyglet":
+                _release_pyglet(platform)
 
     @property
     def closed(self) -> bool:
@@ -377,14 +617,30 @@ class GLSession:
     def make_current(self):
         if self._closed:
             raise BackendError("this renderer is closed; create a new InkRenderer")
+        self._refuse_if_forked()
         with gl_errors_as_backend_error("making the context current"):
             self._osr._platform.make_current()
 
     @property
     def gl_renderer_name(self) -> str:
+        return self.gl_info()["renderer"]
+
+    def gl_info(self) -> dict:
+        """``{"backend", "vendor", "renderer", "version", "glsl"}`` of this context (strings)."""
         with self.bound():
             GL = _gl()
-            return GL.glGetString(GL.GL_RENDERER).decode("ascii", "replace")
+
+            def text(name):
+                raw = GL.glGetString(name)
+                return raw.decode("ascii", "replace") if raw else "?"
+
+            return {
+                "backend": self.backend,
+                "vendor": text(GL.GL_VENDOR),
+                "renderer": text(GL.GL_RENDERER),
+                "version": text(GL.GL_VERSION),
+                "glsl": text(GL.GL_SHADING_LANGUAGE_VERSION),
+            }
 
     @property
     def samples(self) -> int:
@@ -398,11 +654,35 @@ class GLSession:
             return int(GL.glGetIntegerv(GL.GL_SAMPLES))
 
     def close(self):
-        """Free every GL resource and the context (idempotent)."""
+        """Free every GL resource and the context (idempotent).
+
+        In a forked child nothing is freed (that would hang or reach the
+        parent's resources): the session just forgets them.
+        """
         if self._closed:
+            return
+        if self.forked:
+            self._abandon()
             return
         with self._lock:
             self._close_locked()
+
+    def _abandon(self):
+        """Forget the context without a GL call: pyrender's ``__del__`` methods
+        (platform: destroy the context; renderer: delete its GL objects) would
+        otherwise run them when the child collects the objects, and hang."""
+        self._closed = True
+        osr = self._osr
+        if osr is not None:
+            if osr._platform is not None:
+                osr._platform.delete_context = _no_gl_call
+            if osr._renderer is not None:
+                osr._renderer.delete = _no_gl_call
+            osr._renderer = None
+            osr._platform = None
+        self._osr = None
+        self.renderer = None
+        self._buffers = {}
 
     def _close_locked(self):
         if self._closed:
