@@ -14,6 +14,8 @@ renders, 1 otherwise.
 Examples
 --------
 >>> from inkedu import doctor
+>>> sorted(doctor.browser_viewer())
+['anywidget', 'detail', 'front_ends', 'usable']
 >>> report = doctor.collect()              # doctest: +SKIP
 >>> print(doctor.format_report(report))    # doctest: +SKIP
 """

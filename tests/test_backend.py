@@ -188,12 +188,14 @@ def test_egl_and_pyglet_renders_agree(tmp_path, antialias):
 
 @pytest.mark.slow
 def test_whole_render_module_passes_on_pyglet():
-    """tests/test_render_pixels.py, all of it, on the pyglet backend (Xvfb without a display)."""
+    """tests/test_render_pixels.py, all of it, on the pyglet backend (Xvfb without a
+    display), and the adapter's tests (threads, release, close) with it."""
     here = os.path.dirname(os.path.abspath(__file__))
+    modules = [os.path.join(here, m) for m in ("test_render_pixels.py", "test_pyrender_adapter.py")]
     code = textwrap.dedent(
         f"""
         import sys, pytest
-        rc = pytest.main(["-q", "-p", "no:cacheprovider", "-x", {os.path.join(here, "test_render_pixels.py")!r}])
+        rc = pytest.main(["-q", "-p", "no:cacheprovider", "-x", *{modules!r}])
         from inkedu.render import backend
         print("BACKEND", backend.current_backend())
         sys.exit(int(rc))
@@ -204,7 +206,7 @@ def test_whole_render_module_passes_on_pyglet():
     assert done.returncode == 0, tail
     assert "BACKEND pyglet" in done.stdout, tail
     summary = re.search(r"(\d+) passed", done.stdout)
-    assert summary and int(summary.group(1)) >= 30, tail
+    assert summary and int(summary.group(1)) >= 40, tail
     assert not re.search(r"\d+ (failed|errors?)\b", done.stdout), tail
 
 

@@ -12,6 +12,7 @@ parent keeps rendering.  Each case runs in a subprocess with a timeout.
 from __future__ import annotations
 
 import json
+import os
 import textwrap
 
 import pytest
@@ -19,7 +20,8 @@ import pytest
 from inkedu.render import backend
 from xvfb_support import display_prefix, run_on  # tests/ is on sys.path
 
-pytestmark = pytest.mark.gl
+pytestmark = [pytest.mark.gl,
+              pytest.mark.skipif(not hasattr(os, "fork"), reason="no fork() on this system (Windows)")]
 
 #: Seconds a forked child may take before it counts as hung.
 CHILD_TIMEOUT_S = 45

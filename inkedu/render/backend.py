@@ -33,6 +33,10 @@ core.
 Examples
 --------
 >>> from inkedu.render import backend
+>>> backend.default_backends("linux"), backend.default_backends("darwin")
+(('egl', 'osmesa', 'pyglet'), ('pyglet', 'osmesa'))
+>>> backend.required_glsl()
+(3, 30)
 >>> backend.select_backend() in backend.KNOWN_BACKENDS  # doctest: +SKIP
 True
 """
