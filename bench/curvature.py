@@ -145,19 +145,20 @@ def peak_memory(V, F):
 
 def peak_rss_fresh(n_faces):
     """Peak RSS (bytes) of a fresh process: build the mesh, compute once."""
+    here = str(Path(__file__).resolve().parent)
     code = (
-        "import sys; sys.path.insert(0, %r); sys.path.insert(0, %r)\n"
+        f"import sys; sys.path.insert(0, {str(ROOT)!r}); sys.path.insert(0, {here!r})\n"
         "def hwm():\n"
         "    for line in open('/proc/self/status'):\n"
         "        if line.startswith('VmHWM:'):\n"
         "            return int(line.split()[1]) * 1024\n"
         "import curvature as b\n"
         "from inkedu import curvature\n"
-        "V, F = b.bumpy_torus(%d)\n"
+        f"V, F = b.bumpy_torus({int(n_faces)})\n"
         "r0 = hwm()\n"
         "curvature.compute((V, F), cache=False, progress=False)\n"
         "print(r0, hwm())\n"
-    ) % (str(ROOT), str(Path(__file__).resolve().parent), n_faces)  # noqa: UP031
+    )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          env={**os.environ, "PYTHONPATH": str(ROOT)})
     if out.returncode != 0 or not out.stdout.strip():
