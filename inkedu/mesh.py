@@ -36,11 +36,27 @@ from pathlib import Path
 import numpy as np
 import trimesh
 
+from . import _progress
+from ._scale import extent_exponent, half_extent
 from .errors import MeshError
 
-__all__ = ["MeshReport", "load_mesh", "report", "validate_arrays"]
+__all__ = ["DEGENERATE_AREA", "MERGE_TOLERANCE", "MeshReport", "load_mesh", "orient_faces", "report",
+           "validate_arrays"]
 
 _REPORT_KEY = "inkedu_report"
+
+#: Vertices closer than this fraction of the mesh's largest extent are merged
+#: (they round to the same cell of a grid that fine).  Relative, so a mesh
+#: merges the same vertices at any scale.
+MERGE_TOLERANCE = 1e-8
+#: A face whose area is at most this fraction of the largest extent squared
+#: is counted as degenerate.
+DEGENERATE_AREA = 1e-12
+#: faces per block of the area / volume pass (bounded temporaries)
+_CHUNK = 1 << 18
+#: above this many faces (or a file above ``PROGRESS_MIN_BYTES``) loading shows a bar
+PROGRESS_MIN_FACES = 200_000
+PROGRESS_MIN_BYTES = 16 << 20
 
 
 @dataclass(frozen=True)
@@ -234,45 +250,188 @@ def _read_file(path: Path) -> trimesh.Trimesh:
     return loaded
 
 
-def _edge_stats(faces: np.ndarray) -> tuple[int, int]:
-    """Boundary (used once) and non-manifold (used > 2 times) edge counts."""
-    if len(faces) == 0:
-        return 0, 0
-    edges = np.sort(faces[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2), axis=1)
-    keys = edges[:, 0] * (int(faces.max()) + 1) + edges[:, 1]
-    _, counts = np.unique(keys, return_counts=True)
-    return int((counts == 1).sum()), int((counts > 2).sum())
+# ---------------------------------------------------------------------------
+# the edge table: one sort of the half-edges serves every question below
+# ---------------------------------------------------------------------------
+def _bits(n: int) -> int:
+    """Bits needed for the values 0 .. n-1."""
+    return max(1, int(n - 1).bit_length())
 
 
-def _duplicate_rows(rows: np.ndarray) -> int:
-    """How many rows repeat an earlier row (rows sorted within themselves)."""
-    order = np.lexsort(rows.T[::-1])
-    srt = rows[order]
-    return int(np.all(srt[1:] == srt[:-1], axis=1).sum())
+def _stable_order(keys) -> np.ndarray:
+    """Indices that sort rows by ``keys[0]``, then ``keys[1]``, ... (stable).
+
+    ``keys`` is a list of ``(values, nbits)`` with non-negative integer
+    ``values < 2**nbits``.  Least-significant keys first, as many as fit are
+    packed with the row index into one int64 and sorted with
+    :func:`numpy.sort` (several times faster than :func:`numpy.argsort` on
+    the tens of millions of half-edges of a big mesh); the row index in the
+    low bits makes each pass stable.
+    """
+    n = len(keys[0][0])
+    ib = _bits(n)
+    groups, cur, used = [], [], 0
+    for values, nb in reversed(keys):  # least significant first
+        if cur and used + nb + ib > 63:
+            groups.append(cur)
+            cur, used = [], 0
+        cur.append((values, nb))
+        used += nb
+    groups.append(cur)
+    order = None
+    for grp in groups:
+        packed = np.zeros(n, dtype=np.int64)
+        shift = 0
+        for values, nb in grp:
+            col = values if order is None else values[order]
+            packed |= col.astype(np.int64) << np.int64(shift)
+            shift += nb
+        if shift + ib <= 63:
+            packed <<= np.int64(ib)
+            packed |= np.arange(n, dtype=np.int64)
+            packed.sort()
+            p = packed & np.int64((1 << ib) - 1)
+        else:  # one key wider than a packed sort allows
+            p = np.argsort(packed, kind="stable")
+        order = p if order is None else order[p]
+    return order
 
 
-def _describe(mesh: trimesh.Trimesh, **known) -> dict:
-    faces = np.asarray(mesh.faces)
-    boundary, nonmanifold = _edge_stats(faces)
-    area = mesh.area_faces
-    scale = float(np.max(mesh.extents)) if len(mesh.vertices) else 1.0
-    degenerate = int((area <= (1e-12 * max(scale, 1e-300) ** 2)).sum())
-    duplicate = _duplicate_rows(np.sort(faces, axis=1))
-    try:
-        bodies = int(trimesh.graph.connected_components(mesh.face_adjacency, nodes=np.arange(len(faces)),
-                                                        min_len=1).__len__())
-    except Exception:  # pragma: no cover - scipy missing / odd graph
-        bodies = 1
-    info = dict(
-        n_vertices=int(len(mesh.vertices)),
-        n_faces=int(len(faces)),
-        boundary_edges=boundary,
-        nonmanifold_edges=nonmanifold,
-        degenerate_faces=degenerate,
-        duplicate_faces=duplicate,
-        bodies=bodies,
-        watertight=bool(boundary == 0 and nonmanifold == 0),
-    )
+@dataclass
+class _Edges:
+    """Half-edges ``h = 3 f + c`` (``faces[f, c] -> faces[f, c+1]``), grouped by edge."""
+
+    order: np.ndarray      # half-edges sorted by (low vertex, high vertex)
+    starts: np.ndarray     # first position in ``order`` of each edge
+    counts: np.ndarray     # half-edges per edge
+    forward: np.ndarray    # (3m,) bool: the half-edge runs low -> high
+    fa: np.ndarray         # faces joined across manifold edges (exactly two half-edges)
+    fb: np.ndarray
+    disagree: np.ndarray   # (links,) bool: the two faces walk their edge the same way
+    duplicate_faces: int
+
+    @property
+    def boundary(self) -> int:
+        return int(np.count_nonzero(self.counts == 1))
+
+    @property
+    def nonmanifold(self) -> int:
+        return int(np.count_nonzero(self.counts > 2))
+
+
+def _edges(faces: np.ndarray, n: int) -> _Edges:
+    m = len(faces)
+    f = faces.astype(np.int64, copy=False)
+    a = f.ravel()
+    b = f[:, [1, 2, 0]].ravel()
+    lo = np.minimum(a, b)
+    hi = np.maximum(a, b)
+    forward = a < b
+    del a, b
+    vb = _bits(n)
+    order = _stable_order([(lo, vb), (hi, vb)])
+    lo_s, hi_s = lo[order], hi[order]
+    new = np.empty(len(order), dtype=bool)
+    new[0] = True
+    np.not_equal(lo_s[1:], lo_s[:-1], out=new[1:])
+    new[1:] |= hi_s[1:] != hi_s[:-1]
+    del lo_s, hi_s
+    starts = np.flatnonzero(new)
+    counts = np.diff(np.append(starts, len(order)))
+    pair = starts[counts == 2]
+    ha, hb = order[pair], order[pair + 1]
+    fa, fb = ha // 3, hb // 3
+    keep = fa != fb
+    ha, hb, fa, fb = ha[keep], hb[keep], fa[keep], fb[keep]
+    disagree = forward[ha] == forward[hb]  # neighbours agree when they walk it in opposite directions
+
+    # duplicate faces: same vertex set.  Such faces share the edge of their two
+    # smallest corners and have the same third corner; sort (edge id, third).
+    edge_id = np.empty(len(order), dtype=np.int64)
+    edge_id[order] = np.cumsum(new) - 1
+    del new
+    fs = np.sort(f, axis=1)
+    lo3, hi3 = lo.reshape(m, 3), hi.reshape(m, 3)
+    corner = np.argmax((lo3 == fs[:, :1]) & (hi3 == fs[:, 1:2]), axis=1)
+    del lo, hi, lo3, hi3
+    eid = edge_id[3 * np.arange(m) + corner]
+    key = _stable_order([(eid, _bits(len(order))), (fs[:, 2], vb)])
+    k_e, k_t = eid[key], fs[key, 2]
+    duplicate = int(np.count_nonzero((k_e[1:] == k_e[:-1]) & (k_t[1:] == k_t[:-1])))
+    if duplicate:  # two copies of a face share all three edges: one link per face pair
+        pk = _stable_order([(np.minimum(fa, fb), _bits(m)), (np.maximum(fa, fb), _bits(m))])
+        lo_f, hi_f = np.minimum(fa, fb)[pk], np.maximum(fa, fb)[pk]
+        first = np.ones(len(pk), dtype=bool)
+        first[1:] = (lo_f[1:] != lo_f[:-1]) | (hi_f[1:] != hi_f[:-1])
+        sel = np.sort(pk[first])
+        fa, fb, disagree = fa[sel], fb[sel], disagree[sel]
+    return _Edges(order=order, starts=starts, counts=counts, forward=forward, fa=fa, fb=fb,
+                  disagree=disagree, duplicate_faces=duplicate)
+
+
+def _parts(edges: _Edges, m: int) -> tuple[int, np.ndarray]:
+    """Connected parts of the faces across manifold edges: ``(count, labels (m,))``."""
+    from scipy import sparse
+    from scipy.sparse import csgraph
+
+    if len(edges.fa) == 0:
+        return m, np.arange(m)
+    g = sparse.coo_matrix((np.ones(len(edges.fa), dtype=np.int8), (edges.fa, edges.fb)),
+                          shape=(m, m)).tocsr()
+    n_parts, labels = csgraph.connected_components(g, directed=False)
+    return int(n_parts), labels
+
+
+def _face_geometry(vn: np.ndarray, faces: np.ndarray):
+    """Twice the area and the signed volume term of each face, in chunks.
+
+    ``vn`` are the normalised vertices (largest extent in [0.5, 1)), so
+    nothing overflows at any input scale.
+    """
+    m = len(faces)
+    area2 = np.empty(m)
+    vol = np.empty(m)
+    centre = vn.mean(axis=0)
+    for s in range(0, m, _CHUNK):
+        t = vn[faces[s:s + _CHUNK]]  # (k, 3, 3)
+        p0 = t[:, 0] - centre
+        p1 = t[:, 1] - centre
+        p2 = t[:, 2] - centre
+        c = np.cross(t[:, 1] - t[:, 0], t[:, 2] - t[:, 0])
+        area2[s:s + _CHUNK] = np.sqrt(np.einsum("ij,ij->i", c, c))
+        vol[s:s + _CHUNK] = np.einsum("ij,ij->i", p0, np.cross(p1, p2))
+    return area2, vol
+
+
+def _normalised(vertices: np.ndarray) -> np.ndarray:
+    """The vertices times a power of two that brings their extent into [0.5, 1) (exact)."""
+    return np.ldexp(vertices, -extent_exponent(vertices))
+
+
+def _describe(vertices, faces, edges=None, geometry=None, parts=None, **known) -> dict:
+    faces = np.asarray(faces, dtype=np.int64)
+    v = np.asarray(vertices, dtype=np.float64)
+    if edges is None:
+        edges = _edges(faces, len(v))
+    if geometry is None:
+        geometry = _face_geometry(_normalised(v), faces)
+    if parts is None:
+        parts = _parts(edges, len(faces))
+    area2 = geometry[0]
+    extent = 2.0 * half_extent(_normalised(v))  # in normalised units
+    degenerate = int(np.count_nonzero(0.5 * area2 <= DEGENERATE_AREA * extent * extent))
+    boundary, nonmanifold = edges.boundary, edges.nonmanifold
+    duplicate = edges.duplicate_faces
+    info = {
+        "n_vertices": len(v),
+        "n_faces": len(faces),
+        "boundary_edges": boundary,
+        "nonmanifold_edges": nonmanifold,
+        "degenerate_faces": degenerate,
+        "duplicate_faces": duplicate,
+        "bodies": parts[0],
+        "watertight": bool(boundary == 0 and nonmanifold == 0),
+    }
     info.update(known)
     warnings = []
     if boundary:
@@ -287,64 +446,24 @@ def _describe(mesh: trimesh.Trimesh, **known) -> dict:
     return info
 
 
-def orient_faces(vertices: np.ndarray, faces: np.ndarray) -> tuple[np.ndarray, int, bool]:
-    """Make the winding consistent across every edge, and outward on closed parts.
+def _flip_parity(edges: _Edges, m: int, labels: np.ndarray) -> np.ndarray:
+    """Per face, whether it must flip to agree with the root of its part (int8 0/1).
 
-    A vectorised replacement of a face-by-face flood fill: faces are joined
-    across manifold edges, a breadth-first spanning forest is grown with
-    :func:`scipy.sparse.csgraph.breadth_first_order`, and each face's flip
-    parity (the XOR of "neighbour disagrees" along its tree path) is found by
-    pointer jumping in ``O(log depth)`` array passes.  Within each connected
-    part the orientation held by most of the area wins; a closed part with
-    negative signed volume is then turned inside out.  Open parts keep the
-    majority orientation of the input (for a height field or a scan, the
-    author's winding is the best guess of "outside").
-
-    Parameters
-    ----------
-    vertices : (n, 3) float
-    faces : (m, 3) int
-
-    Returns
-    -------
-    faces : (m, 3) int64
-        Re-wound faces (same vertices, same face order).
-    flipped : int
-        Faces re-wound to agree with their neighbours.
-    inverted : bool
-        True when a closed part was turned inside out.
+    A breadth-first spanning forest over the manifold links
+    (:func:`scipy.sparse.csgraph.breadth_first_order` from a virtual root
+    joined to one face of every part); each face's parity is the XOR of
+    "neighbour disagrees" along its tree path, found by pointer jumping in
+    ``O(log depth)`` array passes.
     """
     from scipy import sparse
     from scipy.sparse import csgraph
 
-    faces = np.array(faces, dtype=np.int64, copy=True)
-    m, n = len(faces), len(vertices)
-    he = faces[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2)
-    he_face = np.repeat(np.arange(m), 3)
-    key = np.minimum(he[:, 0], he[:, 1]) * n + np.maximum(he[:, 0], he[:, 1])
-    order = np.argsort(key, kind="stable")
-    key_s = key[order]
-    starts = np.flatnonzero(np.r_[True, key_s[1:] != key_s[:-1]])
-    counts = np.diff(np.r_[starts, len(key_s)])
-    pair = starts[counts == 2]  # manifold interior edges: exactly two half-edges
-    ha, hb = order[pair], order[pair + 1]
-    fa, fb = he_face[ha], he_face[hb]
-    keep = fa != fb
-    ha, hb, fa, fb = ha[keep], hb[keep], fa[keep], fb[keep]
-    # neighbours agree when they walk the shared edge in opposite directions
-    disagree = (he[ha, 0] == he[hb, 0]).astype(np.int8)
-    # one link per face pair (two faces may share two edges in tiny meshes)
-    pk = np.minimum(fa, fb) * m + np.maximum(fa, fb)
-    _, first = np.unique(pk, return_index=True)
-    fa, fb, disagree = fa[first], fb[first], disagree[first]
-
-    graph = sparse.coo_matrix((np.ones(len(fa)), (fa, fb)), shape=(m, m)).tocsr()
-    n_parts, labels = csgraph.connected_components(graph, directed=False)
-    # a virtual root (index m) joined to one face of every part: one BFS covers all
+    fa, fb, disagree = edges.fa, edges.fb, edges.disagree
     roots = np.unique(labels, return_index=True)[1]
     rows = np.r_[fa, np.full(len(roots), m)]
     cols = np.r_[fb, roots]
-    big = sparse.coo_matrix((np.ones(len(rows)), (rows, cols)), shape=(m + 1, m + 1)).tocsr()
+    big = sparse.coo_matrix((np.ones(len(rows), dtype=np.int8), (rows, cols)),
+                            shape=(m + 1, m + 1)).tocsr()
     _, pred = csgraph.breadth_first_order(big, m, directed=False, return_predecessors=True)
     pred = pred[:m].astype(np.int64)
     # relation of each face to its tree parent (virtual-root links relate as 0)
@@ -361,24 +480,67 @@ def orient_faces(vertices: np.ndarray, faces: np.ndarray) -> tuple[np.ndarray, i
         if np.array_equal(nxt, up):
             break
         up = nxt
-    parity = parity[:m]
-    area = np.linalg.norm(np.cross(vertices[faces[:, 1]] - vertices[faces[:, 0]],
-                                   vertices[faces[:, 2]] - vertices[faces[:, 0]]), axis=1)
-    area = area + 1e-300  # zero-area faces still vote
-    flipped_area = np.bincount(labels, weights=area * parity, minlength=n_parts)
-    total_area = np.bincount(labels, weights=area, minlength=n_parts)
-    base = (flipped_area > 0.5 * total_area).astype(np.int8)  # majority orientation per part
-    flip = parity ^ base[labels]
-    flipped = int(flip.sum())
-    faces[flip == 1] = faces[flip == 1][:, ::-1]
+    return parity[:m]
+
+
+def orient_faces(vertices: np.ndarray, faces: np.ndarray, *, _analysis=None) -> tuple[np.ndarray, int, bool]:
+    """Make the winding consistent across every edge, and outward on closed parts.
+
+    A vectorised replacement of a face-by-face flood fill.  Faces are
+    joined across manifold edges (found by one sort of the half-edges).
+    When every pair of neighbours already agrees — the usual case — nothing
+    is propagated; otherwise a breadth-first spanning forest gives each face
+    its flip parity (pointer jumping, ``O(log depth)`` array passes).
+    Within each connected part the orientation held by most of the area
+    wins; a closed part with negative signed volume is then turned inside
+    out.  Open parts keep the majority orientation of the input (for a
+    height field or a scan, the author's winding is the best guess of
+    "outside").  Areas and volumes are computed on the vertices scaled by a
+    power of two, so any finite coordinates work.
+
+    Parameters
+    ----------
+    vertices : (n, 3) float
+    faces : (m, 3) int
+
+    Returns
+    -------
+    faces : (m, 3) int64
+        Re-wound faces (same vertices, same face order).
+    flipped : int
+        Faces re-wound to agree with their neighbours.
+    inverted : bool
+        True when a closed part was turned inside out.
+    """
+    faces = np.array(faces, dtype=np.int64, copy=True)
+    m = len(faces)
+    vertices = np.asarray(vertices, dtype=np.float64)
+    if _analysis is None:
+        edges = _edges(faces, len(vertices))
+        geometry = _face_geometry(_normalised(vertices), faces)
+        parts = _parts(edges, m)
+    else:
+        edges, geometry, parts = _analysis
+    n_parts, labels = parts
+    area2, vol = geometry
+    if edges.disagree.any():
+        parity = _flip_parity(edges, m, labels)
+        weight = area2 + 1e-300  # zero-area faces still vote
+        flipped_area = np.bincount(labels, weights=weight * parity, minlength=n_parts)
+        total_area = np.bincount(labels, weights=weight, minlength=n_parts)
+        base = (flipped_area > 0.5 * total_area).astype(np.int8)  # majority orientation per part
+        flip = (parity ^ base[labels]).astype(bool)
+    else:
+        flip = np.zeros(m, dtype=bool)
+    flipped = int(np.count_nonzero(flip))
+    if flipped:
+        faces[flip] = faces[flip][:, ::-1]
+        vol = np.where(flip, -vol, vol)  # reversing a face negates its volume term
 
     # closed parts (no boundary edge) must have positive signed volume
-    boundary_faces = he_face[order[starts[counts == 1]]]
+    boundary_faces = edges.order[edges.starts[edges.counts == 1]] // 3
     open_part = np.zeros(n_parts, bool)
     open_part[labels[boundary_faces]] = True
-    v0, v1, v2 = vertices[faces[:, 0]], vertices[faces[:, 1]], vertices[faces[:, 2]]
-    centre = vertices.mean(axis=0)
-    vol = np.einsum("ij,ij->i", v0 - centre, np.cross(v1 - centre, v2 - centre))
     part_vol = np.bincount(labels, weights=vol, minlength=n_parts)
     invert_part = (~open_part) & (part_vol < 0)
     if invert_part.any():
@@ -387,38 +549,95 @@ def orient_faces(vertices: np.ndarray, faces: np.ndarray) -> tuple[np.ndarray, i
     return faces, flipped, bool(invert_part.any())
 
 
-def _prepare(mesh: trimesh.Trimesh) -> tuple[trimesh.Trimesh, dict]:
-    n_in = len(mesh.vertices)
-    # Merge by position alone: seams in UVs or normals must not split vertices.
-    work = trimesh.Trimesh(vertices=np.asarray(mesh.vertices, dtype=np.float64),
-                           faces=np.asarray(mesh.faces, dtype=np.int64), process=False)
-    work.remove_unreferenced_vertices()
-    dropped = n_in - len(work.vertices)
-    n_before = len(work.vertices)
-    work.merge_vertices(merge_tex=True, merge_norm=True)
-    merged = n_before - len(work.vertices)
+def _merge_map(vn: np.ndarray, referenced: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Which referenced vertices coincide (scale-relative), as trimesh's ``merge_vertices``.
+
+    Positions are rounded to a grid of ``MERGE_TOLERANCE`` times the largest
+    extent; vertices in the same cell merge into the first of them (input
+    order is kept, so a mesh without duplicates is returned unchanged).
+
+    Returns
+    -------
+    keep : (k,) int
+        Old indices of the vertices that stay, in input order.
+    new_index : (n,) int
+        For every old vertex (referenced or not) its new index (-1: dropped).
+    """
+    idx = np.flatnonzero(referenced)
+    p = vn[idx]
+    step = MERGE_TOLERANCE * 2.0 * half_extent(p) if len(p) else 0.0
+    n = len(vn)
+    new_index = np.full(n, -1, dtype=np.int64)
+    if len(idx) == 0:
+        return idx, new_index
+    if step > 0.0:
+        q = np.rint((p - p.min(axis=0)) / step).astype(np.int64)
+    else:  # every vertex at one point
+        q = np.zeros(p.shape, dtype=np.int64)
+    qb = _bits(int(q.max()) + 1)
+    order = _stable_order([(q[:, 0], qb), (q[:, 1], qb), (q[:, 2], qb)])
+    qs = q[order]
+    new = np.empty(len(order), dtype=bool)
+    new[0] = True
+    new[1:] = np.any(qs[1:] != qs[:-1], axis=1)
+    if new.all():  # nothing coincides
+        new_index[idx] = np.arange(len(idx))
+        return idx, new_index
+    group = np.cumsum(new) - 1
+    first = order[new]  # the earliest member of each cell (the sort is stable)
+    rep = np.empty(len(idx), dtype=np.int64)
+    rep[order] = first[group]  # representative of each referenced vertex (local index)
+    keep_local = np.flatnonzero(rep == np.arange(len(idx)))
+    local_new = np.full(len(idx), -1, dtype=np.int64)
+    local_new[keep_local] = np.arange(len(keep_local))
+    new_index[idx] = local_new[rep]
+    return idx[keep_local], new_index
+
+
+def _prepare(v: np.ndarray, f: np.ndarray, bar) -> tuple[trimesh.Trimesh, dict, tuple]:
+    n_in = len(v)
+    vn = _normalised(v)
+    referenced = np.zeros(n_in, dtype=bool)
+    referenced[f.ravel()] = True
+    keep, new_index = _merge_map(vn, referenced)
+    dropped = int(n_in - np.count_nonzero(referenced))
+    merged = int(np.count_nonzero(referenced)) - len(keep)
+    if len(keep) != n_in or merged:
+        f = new_index[f]
+        v, vn = v[keep], vn[keep]
     # faces whose corners merged into one another are no longer triangles
-    f = np.asarray(work.faces)
     collapsed = (f[:, 0] == f[:, 1]) | (f[:, 1] == f[:, 2]) | (f[:, 0] == f[:, 2])
-    if collapsed.all():
+    n_collapsed = int(np.count_nonzero(collapsed))
+    if n_collapsed == len(f):
         raise MeshError(
             "no faces are left after cleaning the mesh: every triangle collapsed when "
             "coincident vertices were merged, so it has nothing to render"
         )
-    if collapsed.any():
-        work = trimesh.Trimesh(vertices=work.vertices, faces=f[~collapsed], process=False)
-        n_before = len(work.vertices)
-        work.remove_unreferenced_vertices()
-        dropped += n_before - len(work.vertices)
+    if n_collapsed:
+        f = f[~collapsed]
+        used = np.zeros(len(v), dtype=bool)
+        used[f.ravel()] = True
+        if not used.all():
+            remap = np.cumsum(used) - 1
+            f = remap[f]
+            v, vn = v[used], vn[used]
+            dropped += int(np.count_nonzero(~used))
+    bar.update()
+    edges = _edges(f, len(v))
+    geometry = _face_geometry(vn, f)
+    parts = _parts(edges, len(f))
+    bar.update()
+    faces, flipped, inverted = orient_faces(v, f, _analysis=(edges, geometry, parts))
+    bar.update()
+    out = trimesh.Trimesh(vertices=v, faces=faces, process=False)
+    # winding does not change edges, areas or parts: the analysis still holds
+    analysis = (edges, geometry, parts)
+    repairs = {"merged_vertices": merged, "dropped_unreferenced": dropped, "flipped_faces": flipped,
+               "inverted": inverted, "collapsed_faces": n_collapsed}
+    return out, repairs, analysis
 
-    faces, flipped, inverted = orient_faces(np.asarray(work.vertices), np.asarray(work.faces))
-    work = trimesh.Trimesh(vertices=work.vertices, faces=faces, process=False)
-    out = trimesh.Trimesh(vertices=work.vertices, faces=work.faces, process=False)
-    return out, dict(merged_vertices=merged, dropped_unreferenced=dropped, flipped_faces=flipped,
-                     inverted=inverted, collapsed_faces=int(collapsed.sum()))
 
-
-def load_mesh(source, prepare: bool = True) -> trimesh.Trimesh:
+def load_mesh(source, prepare: bool = True, *, progress=None) -> trimesh.Trimesh:
     """Load and prepare a triangle mesh for ink rendering.
 
     Parameters
@@ -433,6 +652,9 @@ def load_mesh(source, prepare: bool = True) -> trimesh.Trimesh:
         With ``False`` the vertices and faces are kept exactly as given
         (needed to compare with reference data that depends on vertex order);
         only their validity is checked.
+    progress : bool or None
+        Show a (notebook-aware) progress bar of the steps; None: only for
+        meshes above 200 000 faces or files above 16 MiB.
 
     Returns
     -------
@@ -447,6 +669,13 @@ def load_mesh(source, prepare: bool = True) -> trimesh.Trimesh:
         NaN/inf coordinates, bad face indices, or no faces left after
         cleaning.
 
+    Notes
+    -----
+    Any finite coordinates work, from 1e-300 to 1e300: merging is relative
+    to the mesh's size (``MERGE_TOLERANCE`` of its largest extent) and
+    areas and volumes are computed on the vertices scaled by a power of two
+    (exact), so nothing overflows.
+
     Examples
     --------
     >>> import trimesh, inkedu
@@ -454,6 +683,25 @@ def load_mesh(source, prepare: bool = True) -> trimesh.Trimesh:
     >>> len(mesh.faces)
     320
     """
+    big = False
+    if isinstance(source, (str, os.PathLike)):
+        path = Path(source).expanduser()
+        try:
+            big = path.stat().st_size > PROGRESS_MIN_BYTES
+        except OSError:
+            pass  # _read_file says what is wrong
+    elif isinstance(source, trimesh.Trimesh):
+        big = len(source.faces) > PROGRESS_MIN_FACES
+    elif isinstance(source, (tuple, list)) and len(source) == 2:
+        big = int(np.size(source[1])) > 3 * PROGRESS_MIN_FACES
+    bar = _progress.bar(5 if prepare else 3, "inkedu load", progress=progress, big=big)
+    try:
+        return _load(source, prepare, bar)
+    finally:
+        bar.close()
+
+
+def _load(source, prepare, bar) -> trimesh.Trimesh:
     if isinstance(source, (str, os.PathLike)):
         path = Path(source).expanduser()
         loaded = _read_file(path)
@@ -479,14 +727,17 @@ def load_mesh(source, prepare: bool = True) -> trimesh.Trimesh:
             f"cannot make a mesh from a {type(source).__name__}; give a file path, "
             "a trimesh.Trimesh or a (vertices, faces) pair"
         )
+    bar.update()
     v, f = validate_arrays(vertices, faces, what=label)
     n_in, m_in = len(v), len(f)
-    mesh = trimesh.Trimesh(vertices=v, faces=f, process=False)
+    bar.update()
     if prepare:
-        mesh, repairs = _prepare(mesh)
+        mesh, repairs, analysis = _prepare(v, f, bar)
     else:
-        repairs = {}
-    info = _describe(mesh, **repairs)
+        mesh = trimesh.Trimesh(vertices=v, faces=f, process=False)
+        repairs, analysis = {}, ()
+    info = _describe(mesh.vertices, mesh.faces, *analysis, **repairs)
+    bar.update()
     rep = MeshReport(source=label, input_vertices=n_in, input_faces=m_in, prepared=prepare, **info)
     mesh.metadata[_REPORT_KEY] = rep
     return mesh
@@ -508,6 +759,7 @@ def report(mesh: trimesh.Trimesh) -> MeshReport:
         return rep
     if not isinstance(mesh, trimesh.Trimesh):
         raise MeshError(f"report() needs a trimesh.Trimesh, got {type(mesh).__name__}")
-    info = _describe(mesh)
+    v, f = validate_arrays(mesh.vertices, mesh.faces, what="Trimesh")
+    info = _describe(v, f)
     return MeshReport(source="Trimesh", input_vertices=len(mesh.vertices), input_faces=len(mesh.faces),
                       prepared=False, **info)

@@ -19,6 +19,10 @@ rounding of the curvatures) and is deterministic for a given vertex order.
 
 Fallbacks: a flat mesh (percentile 0) gets the cap; a mesh whose cap is 0
 (all vertices coincide) gets 1.0.
+
+Both functions work on the points scaled by a power of two that brings
+their extent near 1 (exact; :mod:`inkedu._scale`) and scale the result
+back, so their tolerances are relative and any finite coordinates work.
 """
 
 from __future__ import annotations
@@ -26,6 +30,8 @@ from __future__ import annotations
 from itertools import combinations
 
 import numpy as np
+
+from .._scale import extent_exponent
 
 __all__ = ["feature_size_rtsc", "bounding_sphere", "NSAMPLES"]
 
@@ -108,6 +114,10 @@ def bounding_sphere(points):
     P = np.asarray(points, dtype=np.float64)
     if len(P) == 0:
         return np.zeros(3), 0.0
+    e = extent_exponent(P)
+    if e:
+        c, r = bounding_sphere(np.ldexp(P, -e))  # extent ~1: the tolerances are relative
+        return np.ldexp(c, e), float(np.ldexp(r, e))
     c = P[0].copy()
     support = [P[0]]
     r = 0.0
@@ -141,6 +151,12 @@ def feature_size_rtsc(k1, k2, vertices):
     nv = len(k1)
     if nv == 0:
         return 1.0
+    P = np.asarray(vertices, dtype=np.float64)
+    e = extent_exponent(P) if len(P) else 0
+    if e:  # a length: compute at extent ~1, scale back
+        fs = feature_size_rtsc(np.ldexp(np.asarray(k1, float), e), np.ldexp(np.asarray(k2, float), e),
+                               np.ldexp(P, -e))
+        return float(np.ldexp(fs, e))
     nsamp = min(nv, NSAMPLES)
     idx = (_DRAWS[:nsamp] % np.uint64(nv)).astype(np.intp)
     samples = np.concatenate([np.abs(k1[idx]), np.abs(k2[idx])])
@@ -148,7 +164,6 @@ def feature_size_rtsc(k1, k2, vertices):
     q = float(np.partition(samples, which)[which])
     fs = _MULT / q if q > 0.0 else np.inf
     # the cap needs the minimal sphere only when it can bind: r >= diam/2 >= lower
-    P = np.asarray(vertices, dtype=np.float64)
     far = P[np.argmax(np.einsum("ij,ij->i", P - P[0], P - P[0]))]
     lower = 0.5 * float(np.sqrt(np.max(np.einsum("ij,ij->i", P - far, P - far))))
     if not fs <= _MAX_FRAC_OF_RADIUS * lower:

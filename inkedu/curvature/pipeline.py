@@ -11,39 +11,54 @@ them:
 
 Accumulation uses :func:`numpy.bincount` (a fast scatter-add).  No Python
 loop runs over faces or vertices; the only loops are over chunks.
+
+Scale: the passes run on the vertices multiplied by a power of two that
+brings the mesh's extent near 1 (exact, see :mod:`inkedu._scale`), and the
+results are scaled back (curvature ``∝ 1/s``, point areas ``∝ s²``,
+derivatives ``∝ 1/s²``).  A mesh of ordinary size gets bit-for-bit the
+unscaled result; a mesh at 1e-140 or 1e140 no longer under- or overflows.
+Outside ``EXTENT_RANGE`` the point areas or derivatives themselves do not
+fit a float64, and :func:`run` refuses with a :class:`~inkedu.MeshError`.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
+from .. import _progress
+from .._scale import extent_exponent, half_extent
+from ..errors import MeshError
 from . import derivative as D
 from . import frames as F
 from . import tensor as T
 
-__all__ = ["CHUNK", "PROGRESS_MIN_FACES", "run"]
+__all__ = ["CHUNK", "EXTENT_RANGE", "PROGRESS_MIN_FACES", "run"]
 
 #: faces per block
 CHUNK = 1 << 14
 #: a progress bar is shown (by default) above this many faces
 PROGRESS_MIN_FACES = 200_000
-
-
-class _NoBar:
-    def update(self, n=1):
-        pass
-
-    def close(self):
-        pass
+#: largest mesh extents whose point areas (``∝ s²``) and curvature
+#: derivatives (``∝ 1/s²``) still fit a float64
+EXTENT_RANGE = (1e-150, 1e153)
 
 
 def _bar(nf, nchunks, progress):
-    show = (nf > PROGRESS_MIN_FACES) if progress is None else bool(progress)
-    if not show:
-        return _NoBar()
-    from tqdm.auto import tqdm
+    return _progress.bar(3 * nchunks + 1, "inkedu curvature", progress=progress,
+                         big=nf > PROGRESS_MIN_FACES)
 
-    return tqdm(total=3 * nchunks + 1, desc="inkedu curvature", unit="step", leave=False)
+
+def _exponent(vertices) -> int:
+    """The power of two the passes divide the vertices by (see the module docstring)."""
+    extent = 2.0 * half_extent(vertices)
+    lo, hi = EXTENT_RANGE
+    if extent > 0.0 and not (lo <= extent <= hi):
+        raise MeshError(
+            f"the mesh's largest extent is {extent:.3g}: curvature (point areas grow as its "
+            f"square, derivatives shrink as its inverse square) only fits a float64 for sizes "
+            f"between {lo:g} and {hi:g}. Scale the mesh first (e.g. mesh.apply_scale"
+            f"({1.0 / extent:.0e})); the pictures do not depend on the scale")
+    return extent_exponent(vertices) if extent > 0.0 else 0
 
 
 def run(vertices, faces, progress=None):
@@ -65,6 +80,9 @@ def run(vertices, faces, progress=None):
     """
     nv = len(vertices)
     nf = len(faces)
+    p2 = _exponent(vertices)
+    if p2:
+        vertices = np.ldexp(vertices, -p2)  # exact; scaled back below
     px = np.ascontiguousarray(vertices[:, 0])
     py = np.ascontiguousarray(vertices[:, 1])
     pz = np.ascontiguousarray(vertices[:, 2])
@@ -132,6 +150,11 @@ def run(vertices, faces, progress=None):
     finally:
         bar.close()
 
+    dcurv = np.stack(cacc, axis=1)
+    if p2:  # back to the caller's units: k ∝ 1/s, areas ∝ s², dcurv ∝ 1/s²
+        k_max, k_min = np.ldexp(k_max, -p2), np.ldexp(k_min, -p2)
+        pa = np.ldexp(pa, 2 * p2)
+        dcurv = np.ldexp(dcurv, -2 * p2)
     return {
         "normals": np.stack([nx, ny, nz], axis=1),
         "point_areas": pa,
@@ -139,6 +162,6 @@ def run(vertices, faces, progress=None):
         "k_min": k_min,
         "dir_max": np.stack(dmax, axis=1),
         "dir_min": np.stack(dmin, axis=1),
-        "dcurv": np.stack(cacc, axis=1),
+        "dcurv": dcurv,
         "n_dropped_faces": dropped,
     }
