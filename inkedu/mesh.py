@@ -393,7 +393,7 @@ def _face_geometry(vn: np.ndarray, faces: np.ndarray):
     vol = np.empty(m)
     centre = vn.mean(axis=0)
     for s in range(0, m, _CHUNK):
-        t = vn[faces[s:s + _CHUNK]]  # (k, 3, 3)
+        t = np.take(vn, faces[s:s + _CHUNK], axis=0)  # (k, 3, 3)
         p0 = t[:, 0] - centre
         p1 = t[:, 1] - centre
         p2 = t[:, 2] - centre

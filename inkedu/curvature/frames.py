@@ -95,7 +95,8 @@ def normal_and_area_kernel(EX, EY, EZ):
         its area.  Acute faces are split by the circumcentre (Voronoi
         areas); where corner ``k`` is obtuse (or right), the two other
         corners ``j`` get ``-area · |e_o|² / (4 e_k · e_o)`` (``o`` the
-        third index) and corner ``k`` the rest.  Zero-area faces give 0.
+        third index) and corner ``k`` the rest.  Zero-area faces give 0,
+        and so does a corner that rounding on a sliver face made negative.
     """
     L2 = EX * EX + EY * EY + EZ * EZ
     # e0 x e1 (= e2 x e0 = (p0 - p1) x (p1 - p2), trimesh2's face normal)
@@ -132,6 +133,7 @@ def normal_and_area_kernel(EX, EY, EZ):
                 out[k, sel] = a - c1 - c2
     bad = ~np.isfinite(out)
     bad |= ~(area > 0.0)
+    bad |= out < 0.0  # rounding on a sliver face can push an obtuse split below zero
     if bad.any():
         out[bad] = 0.0
     return normals, out
