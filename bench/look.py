@@ -31,6 +31,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+from pathlib import Path
 
 import numpy as np
 from scipy import ndimage
@@ -178,7 +179,11 @@ def main(argv=None):
 
         w = max(s.shape[1] for s in sheet)
         sheet = [np.pad(s, ((0, 0), (0, w - s.shape[1]), (0, 0)), constant_values=255) for s in sheet]
-        Image.fromarray(np.concatenate(sheet, axis=0)).save(a.save)
+        from inkedu.io import atomic_write
+
+        with atomic_write(a.save) as fh:
+            Image.fromarray(np.concatenate(sheet, axis=0)).save(fh, format=Image.registered_extensions().get(
+                Path(a.save).suffix.lower(), "PNG"))
     # summary per mode
     print("# mean over meshes:")
     for mode in a.modes:

@@ -136,7 +136,9 @@ def main(argv=None):
             print(f"target every mode <= 1.2x plain (512²): worst {max(ratios):.2f}x "
                   f"{'OK' if max(ratios) <= 1.2 else 'MISSED'}")
     if a.json:
-        with open(a.json, "w") as fh:
+        from inkedu.io import atomic_write
+
+        with atomic_write(a.json, "w") as fh:
             json.dump(rows, fh, indent=1)
     return rows
 

@@ -23,6 +23,7 @@ HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
 
 from inkedu import data  # noqa: E402
+from inkedu.io import atomic_write  # noqa: E402
 
 
 def _same(p: Path, v: np.ndarray, f: np.ndarray) -> bool:
@@ -49,7 +50,8 @@ def main(argv=None) -> int:
             print(f"STALE   {p.name}")
             continue
         mesh = trimesh.Trimesh(v.astype(np.float32), f.astype(np.int32), process=False)
-        p.write_bytes(trimesh.exchange.ply.export_ply(mesh, encoding="binary", vertex_normal=False))
+        with atomic_write(p) as fh:  # complete or untouched
+            fh.write(trimesh.exchange.ply.export_ply(mesh, encoding="binary", vertex_normal=False))
         print(f"wrote   {p.name:16s} {len(f):>8,} faces  {p.stat().st_size / 1e6:.1f} MB")
     return 1 if (args.check and stale) else 0
 

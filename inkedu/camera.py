@@ -33,12 +33,27 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ._scale import safe_norm
 from .errors import MeshError, ParameterError
 
-__all__ = ["Camera", "look_at", "orbit", "bounding_sphere", "as_camera", "DEFAULT_YFOV"]
+__all__ = ["DEFAULT_YFOV", "MAX_DISTANCE_RATIO", "Camera", "as_camera", "bounding_sphere", "look_at",
+           "orbit"]
 
 #: Default vertical field of view, radians (30 degrees).
 DEFAULT_YFOV = math.radians(30.0)
+#: :func:`orbit` refuses a ``distance`` more than this many bounding-sphere
+#: radii away: the mesh would be far smaller than a pixel, and the depth
+#: range no longer resolves it.
+MAX_DISTANCE_RATIO = 1e6
+#: Positions closer than this fraction of their size count as the same point.
+_COINCIDE_RTOL = 1e-12
+
+
+def _coincide(a, b) -> bool:
+    """Whether two points are the same up to rounding, at any scale."""
+    d = safe_norm(np.asarray(b, float) - np.asarray(a, float))
+    size = max(safe_norm(a), safe_norm(b))
+    return not d > _COINCIDE_RTOL * size
 
 
 def _vec3(value, name) -> np.ndarray:
@@ -93,7 +108,9 @@ class Camera:
         object.__setattr__(self, "position", pos)
         object.__setattr__(self, "target", tgt)
         object.__setattr__(self, "up", up)
-        if np.linalg.norm(tgt - pos) < 1e-12:
+        if not np.all(np.isfinite(tgt - pos)):
+            raise ParameterError("camera position and target are too far apart for float arithmetic")
+        if _coincide(pos, tgt):
             raise ParameterError("camera position and target coincide; move the camera away")
         yfov = float(self.yfov)
         if not (0.0 < yfov < math.pi):
@@ -111,7 +128,7 @@ class Camera:
     @property
     def direction(self) -> np.ndarray:
         d = self.target - self.position
-        return d / np.linalg.norm(d)
+        return d / safe_norm(d)
 
     @property
     def pose(self) -> np.ndarray:
@@ -157,7 +174,10 @@ def bounding_sphere(mesh) -> tuple[np.ndarray, float]:
     """Centre and radius of the sphere around the axis-aligned bounding box.
 
     Deterministic and cheap (not the minimal sphere): centre = box centre,
-    radius = half the box diagonal (at least a tiny positive number).
+    radius = half the box diagonal.  Scale-free: computed without overflow
+    for any finite coordinates, and only a mesh whose vertices all coincide
+    gets a stand-in radius (``1e-9`` of its distance from the origin, or
+    ``1e-9`` at the origin).
 
     Parameters
     ----------
@@ -170,13 +190,15 @@ def bounding_sphere(mesh) -> tuple[np.ndarray, float]:
     """
     v = _vertices_of(mesh)
     lo, hi = v.min(axis=0), v.max(axis=0)
-    center = 0.5 * (lo + hi)
-    radius = 0.5 * float(np.linalg.norm(hi - lo))
-    return center, max(radius, 1e-9)
+    center = 0.5 * lo + 0.5 * hi  # no overflow for coordinates near the float limit
+    radius = safe_norm(0.5 * hi - 0.5 * lo)
+    if not radius > 0.0:  # a single point: a stand-in size relative to where it is
+        radius = 1e-9 * max(safe_norm(center), 1.0)
+    return center, radius
 
 
 def _clip_for(position, center, radius):
-    d = float(np.linalg.norm(np.asarray(position) - center))
+    d = safe_norm(np.asarray(position) - center)
     zfar = d + 2.0 * radius
     znear = max(d - 1.5 * radius, zfar * 1e-4)
     return znear, zfar
@@ -201,8 +223,8 @@ def look_at(eye, target, up=(0.0, 1.0, 0.0), yfov: float = DEFAULT_YFOV,
     """
     eye = _vec3(eye, "eye")
     target = _vec3(target, "target")
-    d = float(np.linalg.norm(target - eye))
-    if d < 1e-12:
+    d = safe_norm(target - eye)
+    if _coincide(eye, target):
         raise ParameterError("look_at: eye and target coincide")
     if znear is None:
         znear = d * 1e-3
@@ -246,24 +268,41 @@ def orbit(mesh, azimuth: float = 0.0, elevation: float = 0.0, distance: float | 
     """
     center, radius = bounding_sphere(mesh)
     try:
-        az = math.radians(float(azimuth))
-        el = math.radians(float(elevation))
+        az_deg, el_deg = float(azimuth), float(elevation)
     except (TypeError, ValueError) as exc:
         raise ParameterError("azimuth and elevation are numbers of degrees") from exc
+    if not (math.isfinite(az_deg) and math.isfinite(el_deg)):
+        raise ParameterError(f"azimuth and elevation must be finite degrees, got {azimuth!r}, {elevation!r}")
+    az, el = math.radians(az_deg), math.radians(el_deg)
+    try:
+        yfov_f = float(yfov)
+        margin_f = float(margin)
+    except (TypeError, ValueError) as exc:
+        raise ParameterError(f"yfov and margin are numbers, got {yfov!r}, {margin!r}") from exc
+    if not (0.0 < yfov_f < math.pi):
+        raise ParameterError(f"yfov is in radians, in (0, pi); got {yfov!r}")
     if distance is None:
-        if not (0.0 < float(yfov) < math.pi):
-            raise ParameterError(f"yfov is in radians, in (0, pi); got {yfov!r}")
-        distance = float(margin) * radius / math.sin(0.5 * float(yfov))
-    distance = float(distance)
-    if not (np.isfinite(distance) and distance > 0):
+        if not (math.isfinite(margin_f) and margin_f > 0.0):
+            raise ParameterError(f"margin must be a positive number, got {margin!r}")
+        distance = margin_f * radius / math.sin(0.5 * yfov_f)
+    try:
+        distance = float(distance)
+    except (TypeError, ValueError) as exc:
+        raise ParameterError(f"distance must be a positive number, got {distance!r}") from exc
+    if not (math.isfinite(distance) and distance > 0):
         raise ParameterError(f"distance must be a positive number, got {distance!r}")
+    if distance > MAX_DISTANCE_RATIO * radius:
+        raise ParameterError(
+            f"distance {distance:.3g} is {distance / radius:.3g} times the mesh's radius "
+            f"({radius:.3g}): the mesh would be far smaller than a pixel. Give a distance "
+            f"below {MAX_DISTANCE_RATIO:g} radii, or leave it out to frame the whole mesh")
     direction = np.array([math.cos(el) * math.sin(az), math.sin(el), math.cos(el) * math.cos(az)])
     position = center + distance * direction
     up = np.array([0.0, 1.0, 0.0])
     if abs(direction[1]) > 0.999:  # looking straight down/up: use -z/+z as up
         up = np.array([-math.sin(az), 0.0, -math.cos(az)]) * np.sign(direction[1])
     znear, zfar = _clip_for(position, center, radius)
-    return Camera(position, center, up, yfov, znear, zfar)
+    return Camera(position, center, up, yfov_f, znear, zfar)
 
 
 def as_camera(camera, mesh=None) -> Camera:
@@ -294,9 +333,9 @@ def as_camera(camera, mesh=None) -> Camera:
             raise ParameterError("camera pose has NaN or infinite entries")
         pos = arr[:3, 3]
         fwd = -arr[:3, 2]
-        if np.linalg.norm(fwd) < 1e-12:
+        if not safe_norm(fwd) > 0.0:
             raise ParameterError("camera pose has a zero z axis")
-        fwd = fwd / np.linalg.norm(fwd)
+        fwd = fwd / safe_norm(fwd)
         up = arr[:3, 1]
         if mesh is not None:
             center, radius = bounding_sphere(mesh)
@@ -309,11 +348,11 @@ def as_camera(camera, mesh=None) -> Camera:
         if mesh is None:
             return look_at(arr, (0.0, 0.0, 0.0))
         center, radius = bounding_sphere(mesh)
-        if np.linalg.norm(arr - center) < 1e-12:
+        if not safe_norm(arr - center) > 1e-9 * radius:
             raise ParameterError("camera position is at the mesh's centre")
         znear, zfar = _clip_for(arr, center, radius)
         d = arr - center
-        up = (0.0, 1.0, 0.0) if abs(d[1]) < 0.999 * np.linalg.norm(d) else (0.0, 0.0, -1.0)
+        up = (0.0, 1.0, 0.0) if abs(d[1]) < 0.999 * safe_norm(d) else (0.0, 0.0, -1.0)
         return Camera(arr, center, up, DEFAULT_YFOV, znear, zfar)
     raise ParameterError(
         f"camera must be an inkedu Camera, a (4, 4) pose or a (3,) position; got shape {arr.shape}"

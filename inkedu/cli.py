@@ -24,8 +24,11 @@ Conventions:
   status 2 for bad usage (unknown mode, bad option value, unsupported
   suffix) or 1 for a failure at run time (unreadable mesh, no OpenGL,
   existing or unwritable output);  ``--debug`` shows the full traceback;
-* long work (turntables, many panels, meshes above 100K faces) shows a
-  progress bar on stderr; ``--quiet`` hides it.
+* long work (turntables, many panels, loading, curvature and smoothing of
+  big meshes) shows a progress bar on stderr; ``--quiet`` hides all of them;
+* outputs are written atomically (a temporary file beside the target,
+  then renamed): Ctrl-C (exit 130) or SIGTERM (exit 143) leaves either the
+  old file or the new one, never a partial file.
 
 Examples
 --------
@@ -38,11 +41,14 @@ torus.png
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import os
+import signal
 import sys
 from pathlib import Path
 
+from . import _progress as _bars
 from .errors import InkeduError, ParameterError
 
 __all__ = ["main", "build_parser", "MODES"]
@@ -54,7 +60,34 @@ MODES = ("toon", "contour", "radial", "mean", "gaussian", "max", "min")
 DEMO_OUTPUT = Path("out") / "demo_compare.png"
 DEMO_MESH = "vase"
 
-EXIT_OK, EXIT_RUNTIME, EXIT_USAGE, EXIT_INTERRUPTED = 0, 1, 2, 130
+EXIT_OK, EXIT_RUNTIME, EXIT_USAGE, EXIT_INTERRUPTED, EXIT_TERMINATED = 0, 1, 2, 130, 143
+
+
+class _Terminated(BaseException):
+    """Raised by the SIGTERM handler of :func:`main`: unwinds through every ``finally``."""
+
+
+def _on_sigterm(signum, frame):
+    raise _Terminated()
+
+
+@contextlib.contextmanager
+def _sigterm_unwinds():
+    """While the block runs, SIGTERM raises :class:`_Terminated` (main thread only).
+
+    Python's default for SIGTERM is to die on the spot, which would leave the
+    temporary file of a save behind; raising instead runs the ``finally``
+    blocks (and :mod:`inkedu.io`'s clean-up) before ``main`` returns 143.
+    """
+    try:
+        previous = signal.signal(signal.SIGTERM, _on_sigterm)
+    except (ValueError, OSError, AttributeError):  # not the main thread / no SIGTERM here
+        yield
+        return
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, previous)
 
 
 class CLIError(InkeduError):
@@ -421,7 +454,19 @@ def _progress(args):
 
 
 def _done(path: Path) -> int:
-    print(os.fspath(path))
+    """Print the path written (the file is complete by now), whatever stdout can encode."""
+    text = os.fspath(path)
+    enc = getattr(sys.stdout, "encoding", None) or "utf-8"
+    try:
+        text.encode(enc)
+    except (UnicodeEncodeError, LookupError):  # e.g. PYTHONIOENCODING=ascii, a non-ASCII name
+        text = text.encode(enc if enc else "ascii", errors="backslashreplace").decode(enc, errors="replace")
+    except UnicodeError:  # pragma: no cover - exotic codecs
+        text = ascii(text)[1:-1]
+    try:
+        print(text)
+    except UnicodeError:  # pragma: no cover - a stream that still refuses
+        print(ascii(text)[1:-1])
     return EXIT_OK
 
 
@@ -499,14 +544,10 @@ def _cmd_turntable(args) -> int:
                                       antialias=args.antialias, progress=not args.quiet,
                                       **_style(args))
     _prepare_output(out)
-    tmp = out.with_name(f".{out.stem}.partial{out.suffix}")
-    try:
-        figures.write_animation(tmp, frames, args.fps)
-        os.replace(tmp, out)
+    try:  # atomic: a temporary file beside ``out``, removed on any failure or signal
+        figures.write_animation(out, frames, args.fps)
     finally:
         frames.close()
-        if tmp.exists():
-            tmp.unlink()
     return _done(out)
 
 
@@ -556,7 +597,16 @@ def main(argv=None) -> int:
     -------
     int
         Exit status: 0 success, 1 run-time error, 2 usage error, 130
-        interrupted. Errors are printed as one line on stderr.
+        interrupted (Ctrl-C), 143 terminated (SIGTERM). Errors are printed as
+        one line on stderr.
+
+    Notes
+    -----
+    While a command runs, SIGTERM is turned into a clean exit (status 143)
+    that runs every clean-up: an output being written is either complete
+    or absent, never a partial file (see :mod:`inkedu.io`).  With
+    ``--quiet`` no progress bar is drawn, including those of steps the
+    command does not call directly (curvature computed by the renderer).
     """
     parser = build_parser()
     try:
@@ -566,13 +616,20 @@ def main(argv=None) -> int:
     if not args.command:
         return _error("choose a command: " + ", ".join(_COMMANDS) + " (see 'inkedu --help')", EXIT_USAGE)
     debug = bool(getattr(args, "debug", False))
+    quiet = bool(getattr(args, "quiet", False))
     try:
-        return _COMMANDS[args.command](args)
+        with _sigterm_unwinds(), (_bars.silenced() if quiet else contextlib.nullcontext()):
+            return _COMMANDS[args.command](args)
     except KeyboardInterrupt:
         if debug:
             raise
         print("inkedu: interrupted", file=sys.stderr)
         return EXIT_INTERRUPTED
+    except _Terminated:
+        if debug:
+            raise
+        print("inkedu: terminated (SIGTERM); no partial output left", file=sys.stderr)
+        return EXIT_TERMINATED
     except ParameterError as exc:
         if debug:
             raise

@@ -441,7 +441,9 @@ def save(fig, path, dpi: float | None = None, *, metadata: dict | None = None) -
     fig : matplotlib.figure.Figure
         Typically from :func:`compare`, :func:`breakdown` or :func:`ramp_gallery`.
     path : str or os.PathLike
-        Ends in ``.png``, ``.pdf`` or ``.svg``. An existing file is replaced.
+        Ends in ``.png``, ``.pdf`` or ``.svg``. An existing file is replaced
+        atomically (:mod:`inkedu.io`): an interrupted or failed save leaves
+        it as it was.
     dpi : float, optional
         Dots per inch. Default: the figure's own dpi, which keeps panels at
         one image pixel per figure pixel (see :func:`pixel_size`).
@@ -478,12 +480,15 @@ def save(fig, path, dpi: float | None = None, *, metadata: dict | None = None) -
         raise ParameterError(f"dpi must be a number, got {dpi!r}") from None
     if not (dpi > 0 and math.isfinite(dpi)):
         raise ParameterError(f"dpi must be positive, got {dpi}")
+    from .io import atomic_write
+
     path = Path(path)
     meta = {"Software": "inkedu"} if fmt == "png" else {"Creator": "inkedu"}
     if metadata:
         meta.update(metadata)
-    fig.savefig(path, format=fmt, dpi=dpi, facecolor=_PAPER, edgecolor=_PAPER,
-                transparent=False, metadata=meta)
+    with atomic_write(path) as fh:  # complete or untouched, never half a file
+        fig.savefig(fh, format=fmt, dpi=dpi, facecolor=_PAPER, edgecolor=_PAPER,
+                    transparent=False, metadata=meta)
     return path
 
 
@@ -831,6 +836,8 @@ def save_image(image, path) -> Path:
         ``(h, w)``, ``(h, w, 3)`` or ``(h, w, 4)``.
     path : str or os.PathLike
         ``.png``, ``.jpg``/``.jpeg``, ``.tif``/``.tiff``, ``.bmp`` or ``.webp``.
+        Written atomically (:mod:`inkedu.io`): an interrupted or failed save
+        leaves an existing file as it was.
 
     Returns
     -------
@@ -845,10 +852,13 @@ def save_image(image, path) -> Path:
             f"cannot save an image as {path.suffix or 'a file without suffix'} ({path}); "
             f"use one of {', '.join(IMAGE_FORMATS)}"
         )
+    from .io import atomic_write
+
     a = _as_uint8_image(image)
     if fmt in ("JPEG", "BMP") and a.shape[2] == 4:
         a = a[:, :, :3]
-    Image.fromarray(a).save(path, format=fmt)
+    with atomic_write(path) as fh:  # complete or untouched, never half a file
+        Image.fromarray(a).save(fh, format=fmt)
     return path
 
 
@@ -1208,6 +1218,10 @@ def write_animation(path, frames: Iterable, fps: float = 24.0) -> int:
         Frames per second. GIF stores delays in 1/100 s, so its rate is
         rounded to that.
 
+    The file is written atomically (:mod:`inkedu.io`): until the last frame
+    is in, ``path`` is untouched, and an interrupted or failed write leaves
+    no partial file behind.
+
     Returns
     -------
     int
@@ -1228,6 +1242,8 @@ def write_animation(path, frames: Iterable, fps: float = 24.0) -> int:
         raise ParameterError(f"fps must be a number, got {fps!r}") from None
     if not (0 < fps <= 1000):
         raise ParameterError(f"fps must be between 0 and 1000, got {fps}")
+    from .io import atomic_path, atomic_write
+
     path = Path(path)
     n = 0
     shape = None
@@ -1247,32 +1263,34 @@ def write_animation(path, frames: Iterable, fps: float = 24.0) -> int:
         if not pics:
             raise ParameterError("no frames to write")
         duration = max(int(round(1000.0 / fps / 10.0)) * 10, 10)
-        pics[0].save(path, format="GIF", save_all=True, append_images=pics[1:], duration=duration,
-                     loop=0, optimize=False)
+        with atomic_write(path) as fh:
+            pics[0].save(fh, format="GIF", save_all=True, append_images=pics[1:], duration=duration,
+                         loop=0, optimize=False)
         return n
     import imageio.v2 as iio
 
-    writer = None
-    try:
-        for f in frames:
-            a = _as_uint8_image(f, "frame")[:, :, :3]
-            if shape is None:
-                shape = a.shape
-                writer = iio.get_writer(path, format="FFMPEG", mode="I", fps=fps, codec="libx264",
-                                        quality=8, pixelformat="yuv420p", macro_block_size=1,
-                                        ffmpeg_log_level="error")
-            elif a.shape != shape:
-                raise ParameterError(f"all frames must have the same size; got {a.shape} after {shape}")
-            ph, pw = a.shape[0] % 2, a.shape[1] % 2
-            if ph or pw:
-                a = np.pad(a, ((0, ph), (0, pw), (0, 0)), constant_values=255)
-            writer.append_data(a)
-            n += 1
-    finally:
-        if writer is not None:
-            writer.close()
-    if n == 0:
-        raise ParameterError("no frames to write")
+    with atomic_path(path) as tmp:  # ffmpeg needs a file name (and picks the container by suffix)
+        writer = None
+        try:
+            for f in frames:
+                a = _as_uint8_image(f, "frame")[:, :, :3]
+                if shape is None:
+                    shape = a.shape
+                    writer = iio.get_writer(tmp, format="FFMPEG", mode="I", fps=fps, codec="libx264",
+                                            quality=8, pixelformat="yuv420p", macro_block_size=1,
+                                            ffmpeg_log_level="error")
+                elif a.shape != shape:
+                    raise ParameterError(f"all frames must have the same size; got {a.shape} after {shape}")
+                ph, pw = a.shape[0] % 2, a.shape[1] % 2
+                if ph or pw:
+                    a = np.pad(a, ((0, ph), (0, pw), (0, 0)), constant_values=255)
+                writer.append_data(a)
+                n += 1
+        finally:
+            if writer is not None:
+                writer.close()
+        if n == 0:
+            raise ParameterError("no frames to write")
     return n
 
 

@@ -46,7 +46,7 @@ import numpy as np
 
 from .errors import ParameterError
 
-__all__ = ["InkRamp", "ToonRamp", "FILTERS"]
+__all__ = ["FILTERS", "MAX_TEXTURE_SIZE", "InkRamp", "ToonRamp"]
 
 #: Texture filters a ramp may ask for (OpenGL ``GL_LINEAR`` / ``GL_NEAREST``).
 FILTERS = ("linear", "nearest")
@@ -85,6 +85,85 @@ def _fraction(value, name, lo=0.0, hi=1.0, open_lo=False) -> float:
     if not np.isfinite(x) or x < lo or x > hi or (open_lo and x == lo):
         raise ParameterError(f"{name} must be a number in {'(' if open_lo else '['}{lo}, {hi}], got {value!r}")
     return x
+
+
+#: Longest side of a ramp image: OpenGL 4.1 and later guarantee textures of
+#: at least 16384 texels per side (Mesa's llvmpipe allows exactly that), so
+#: a larger picture is refused here, in one line, before GL sees it.
+MAX_TEXTURE_SIZE = 16384
+
+
+def _check_ramp_size(h, w, what):
+    if h < 1 or w < 1:
+        raise ParameterError(f"{what} is empty ({h} x {w} pixels)")
+    if h > MAX_TEXTURE_SIZE or w > MAX_TEXTURE_SIZE:
+        raise ParameterError(
+            f"{what} is {w} x {h} pixels; a ramp texture may be at most {MAX_TEXTURE_SIZE} "
+            f"pixels on a side (what OpenGL guarantees) - scale it down (a few hundred rows are plenty)")
+
+
+def _read_ramp_image(path) -> np.ndarray:
+    """A ramp file as an (h, w, 3) uint8 array, read at its real bit depth."""
+    from PIL import Image
+
+    try:
+        im = Image.open(path)
+    except (OSError, ValueError, Image.DecompressionBombError) as exc:
+        raise ParameterError(f"cannot read a ramp image from {path!s}: {exc}") from None
+    with im:
+        _check_ramp_size(im.height, im.width, f"the ramp image {path!s}")
+        try:
+            if im.mode in ("I;16", "I;16L", "I;16B", "I;16N", "I", "F"):
+                # 16-bit and float pictures: keep their depth (convert("RGB") clips them)
+                arr = np.asarray(im)
+                if im.mode == "I" and arr.size and (arr.min() < 0 or arr.max() > 65535):
+                    raise ParameterError(
+                        f"the ramp image {path!s} holds 32-bit integers outside 0..65535; "
+                        "save it as an 8-bit, 16-bit or float picture")
+                if im.mode != "F":
+                    arr = arr.astype(np.uint16)
+            else:
+                arr = np.asarray(im.convert("RGB"))
+        except (OSError, ValueError, SyntaxError, Image.DecompressionBombError) as exc:
+            if isinstance(exc, ParameterError):
+                raise
+            raise ParameterError(f"cannot read a ramp image from {path!s}: {exc}") from None
+    return _as_ramp_array(arr, f"the ramp image {path!s}")
+
+
+def _as_ramp_array(source, what="a ramp image") -> np.ndarray:
+    """Any supported picture array as (h, w, 3) uint8 (see :meth:`InkRamp.from_image`)."""
+    try:
+        arr = np.asarray(source)
+    except (TypeError, ValueError) as exc:
+        raise ParameterError(f"{what} must be an array of numbers ({exc})") from None
+    if arr.dtype == object or arr.dtype.kind not in "uif":
+        raise ParameterError(
+            f"{what} must hold numbers (uint8 0..255, uint16 0..65535 or float 0..1), "
+            f"got dtype {arr.dtype}")
+    if arr.ndim == 2:
+        arr = arr[..., None]
+    if arr.ndim != 3 or arr.shape[2] not in (1, 3, 4):
+        raise ParameterError(f"a ramp image must be (h, w), (h, w, 3) or (h, w, 4); got {np.shape(source)}")
+    _check_ramp_size(arr.shape[0], arr.shape[1], what)
+    arr = arr[..., :3]
+    if arr.dtype.kind == "f":
+        if not np.all(np.isfinite(arr)):
+            raise ParameterError(f"{what} has NaN or infinite values")
+        out = np.round(np.clip(arr, 0.0, 1.0) * 255.0).astype(np.uint8)
+    elif arr.dtype == np.uint8:
+        out = arr
+    elif arr.dtype == np.uint16:
+        out = np.round(arr.astype(np.float64) * (255.0 / 65535.0)).astype(np.uint8)
+    else:
+        if arr.size and (arr.min() < 0 or arr.max() > 255):
+            raise ParameterError(
+                f"{what}: integer values must lie in 0..255 (or be uint16 0..65535), "
+                f"found {arr.min()}..{arr.max()}")
+        out = arr.astype(np.uint8)
+    if out.shape[2] == 1:
+        out = np.repeat(out, 3, axis=2)
+    return np.ascontiguousarray(out)
 
 
 def _sample_texture(tex: np.ndarray, u, v, filter: str) -> np.ndarray:
@@ -313,9 +392,12 @@ class InkRamp(_RampBase):
         Parameters
         ----------
         source : str, Path or array_like
-            Image file or (h, w) / (h, w, 3|4) array (uint8 0..255 or float
-            0..1), oriented for display: top row is ``v = 1`` (paper), bottom
-            row ``v = 0`` (ink), as :meth:`image` returns.
+            Image file or (h, w) / (h, w, 3|4) array, oriented for display:
+            top row is ``v = 1`` (paper), bottom row ``v = 0`` (ink), as
+            :meth:`image` returns.  Values are read at their real depth:
+            ``uint8`` 0..255, ``uint16`` 0..65535 (16-bit PNG/TIFF), float
+            0..1 (float TIFF; NaN/inf refused, others clipped), other integer
+            types 0..255.  The texture itself is 8-bit (what GL samples).
         filter : {"linear", "nearest"}
         paper : colour, optional
             The background colour; default: the top-left texel.
@@ -323,28 +405,15 @@ class InkRamp(_RampBase):
         Returns
         -------
         InkRamp
-        """
-        if isinstance(source, (str, Path)):
-            from PIL import Image
 
-            try:
-                with Image.open(source) as im:
-                    arr = np.asarray(im.convert("RGB"))
-            except (OSError, ValueError) as exc:
-                raise ParameterError(f"cannot read a ramp image from {source!s}: {exc}") from exc
-        else:
-            arr = np.asarray(source)
-        if arr.ndim == 2:
-            arr = np.repeat(arr[..., None], 3, axis=2)
-        if arr.ndim != 3 or arr.shape[2] not in (3, 4) or arr.shape[0] < 1 or arr.shape[1] < 1:
-            raise ParameterError(f"a ramp image must be (h, w), (h, w, 3) or (h, w, 4); got {arr.shape}")
-        arr = arr[..., :3]
-        if np.issubdtype(arr.dtype, np.floating):
-            if not np.all(np.isfinite(arr)):
-                raise ParameterError("ramp image has NaN or infinite values")
-            arr = np.round(np.clip(arr, 0.0, 1.0) * 255.0).astype(np.uint8)
-        elif arr.dtype != np.uint8:
-            arr = np.clip(arr, 0, 255).astype(np.uint8)
+        Raises
+        ------
+        ParameterError
+            Unreadable file, wrong shape or value type (e.g. an object
+            array), integers out of range, or a side longer than
+            ``MAX_TEXTURE_SIZE`` (more than GL is sure to accept).
+        """
+        arr = _read_ramp_image(source) if isinstance(source, (str, Path)) else _as_ramp_array(source)
         self = cls.__new__(cls)
         self.stroke_width = float("nan")
         self.softness = float("nan")

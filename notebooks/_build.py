@@ -928,8 +928,11 @@ def main(argv=None) -> int:
             return 1
         print("notebooks are up to date")
         return 0
+    from inkedu.io import atomic_write
+
     for name, text in texts.items():
-        (HERE / name).write_text(text)
+        with atomic_write(HERE / name, "w") as fh:
+            fh.write(text)
         print("wrote", HERE / name)
     return 0
 
