@@ -283,7 +283,7 @@ def _stable_order(keys) -> np.ndarray:
         packed = np.zeros(n, dtype=np.int64)
         shift = 0
         for values, nb in grp:
-            col = values if order is None else values[order]
+            col = values if order is None else np.take(values, order)
             packed |= col.astype(np.int64) << np.int64(shift)
             shift += nb
         if shift + ib <= 63:
@@ -293,7 +293,7 @@ def _stable_order(keys) -> np.ndarray:
             p = packed & np.int64((1 << ib) - 1)
         else:  # one key wider than a packed sort allows
             p = np.argsort(packed, kind="stable")
-        order = p if order is None else order[p]
+        order = p if order is None else np.take(order, p)
     return order
 
 
@@ -330,7 +330,7 @@ def _edges(faces: np.ndarray, n: int) -> _Edges:
     del a, b
     vb = _bits(n)
     order = _stable_order([(lo, vb), (hi, vb)])
-    lo_s, hi_s = lo[order], hi[order]
+    lo_s, hi_s = np.take(lo, order), np.take(hi, order)
     new = np.empty(len(order), dtype=bool)
     new[0] = True
     np.not_equal(lo_s[1:], lo_s[:-1], out=new[1:])
@@ -339,11 +339,11 @@ def _edges(faces: np.ndarray, n: int) -> _Edges:
     starts = np.flatnonzero(new)
     counts = np.diff(np.append(starts, len(order)))
     pair = starts[counts == 2]
-    ha, hb = order[pair], order[pair + 1]
+    ha, hb = np.take(order, pair), np.take(order, pair + 1)
     fa, fb = ha // 3, hb // 3
     keep = fa != fb
     ha, hb, fa, fb = ha[keep], hb[keep], fa[keep], fb[keep]
-    disagree = forward[ha] == forward[hb]  # neighbours agree when they walk it in opposite directions
+    disagree = np.take(forward, ha) == np.take(forward, hb)  # neighbours agree when they walk it in opposite directions
 
     # duplicate faces: same vertex set.  Such faces share the edge of their two
     # smallest corners and have the same third corner; sort (edge id, third).
@@ -354,9 +354,9 @@ def _edges(faces: np.ndarray, n: int) -> _Edges:
     lo3, hi3 = lo.reshape(m, 3), hi.reshape(m, 3)
     corner = np.argmax((lo3 == fs[:, :1]) & (hi3 == fs[:, 1:2]), axis=1)
     del lo, hi, lo3, hi3
-    eid = edge_id[3 * np.arange(m) + corner]
+    eid = np.take(edge_id, 3 * np.arange(m) + corner)
     key = _stable_order([(eid, _bits(len(order))), (fs[:, 2], vb)])
-    k_e, k_t = eid[key], fs[key, 2]
+    k_e, k_t = np.take(eid, key), np.take(fs[:, 2], key)
     duplicate = int(np.count_nonzero((k_e[1:] == k_e[:-1]) & (k_t[1:] == k_t[:-1])))
     if duplicate:  # two copies of a face share all three edges: one link per face pair
         pk = _stable_order([(np.minimum(fa, fb), _bits(m)), (np.maximum(fa, fb), _bits(m))])
