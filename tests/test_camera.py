@@ -105,3 +105,53 @@ def test_as_camera_accepts_camera_pose_and_position():
 
 def test_public_names():
     assert inkedu.orbit is orbit and inkedu.look_at is look_at and inkedu.Camera is Camera
+
+
+# ---- any finite scale, and clear errors for the rest (issue 15) ---------------------
+
+@pytest.mark.parametrize("scale", [1e-300, 1e-30, 1e-11, 1.0, 1e11, 1e30, 1e300])
+def test_orbit_frames_a_mesh_the_same_way_at_any_scale(scale):
+    import warnings
+
+    ref = orbit(BOX, azimuth=30, elevation=20)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        cam = orbit(BOX * scale, azimuth=30, elevation=20)
+        pose = cam.pose
+    np.testing.assert_allclose(cam.position / scale, ref.position, rtol=1e-12)
+    np.testing.assert_allclose(cam.target / scale, ref.target, rtol=1e-12, atol=1e-12)
+    assert cam.znear / scale == pytest.approx(ref.znear) and cam.zfar / scale == pytest.approx(ref.zfar)
+    np.testing.assert_allclose(pose[:3, :3], ref.pose[:3, :3], atol=1e-12)
+    c, r = bounding_sphere(BOX * scale)
+    assert r / scale == pytest.approx(bounding_sphere(BOX)[1])
+
+
+def test_a_tiny_mesh_is_not_floored_to_a_fixed_radius():
+    c, r = bounding_sphere(BOX * 1e-11)
+    assert r == pytest.approx(1e-11 * math.sqrt(16 + 16 + 1) / 2)
+
+
+@pytest.mark.parametrize("kwargs", [
+    {"azimuth": math.inf}, {"azimuth": -math.inf}, {"elevation": math.nan}, {"azimuth": "east"},
+    {"distance": 1e300}, {"distance": 2e6 * math.sqrt(33) / 2}, {"distance": -1.0}, {"distance": math.inf},
+    {"yfov": 0.0}, {"yfov": 4.0}, {"margin": -1.0},
+])
+def test_orbit_refuses_bad_angles_and_distances_without_warnings(kwargs):
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # a clear error, no RuntimeWarning on the way
+        with pytest.raises(ParameterError):
+            orbit(BOX, **kwargs)
+
+
+def test_far_but_sane_distance_still_works():
+    cam = orbit(BOX, distance=1e5)
+    assert cam.znear < cam.zfar and np.all(np.isfinite(cam.pose))
+
+
+def test_tiny_cameras_do_not_count_as_coinciding():
+    cam = look_at((0, 0, 1e-20), (0, 0, 0))
+    assert np.allclose(cam.direction, (0, 0, -1))
+    with pytest.raises(ParameterError, match="coincide"):
+        look_at((1e20, 0, 0), (1e20, 0, 0))

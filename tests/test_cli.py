@@ -392,3 +392,79 @@ def test_make_demo_output_exists(tmp_path):
     assert out.returncode == 0, out.stdout[-2000:] + out.stderr[-2000:]
     assert (REPO / "out" / "demo_compare.png").is_file()
     assert "demo_compare.png" in out.stdout
+
+
+# --------------------------------------------------------------------------
+# issue 15: quiet means quiet, odd encodings, deep ramp images
+# --------------------------------------------------------------------------
+@pytest.fixture(scope="module")
+def big_mesh(tmp_path_factory):
+    """A torus of 202 500 faces: above the curvature bar's threshold (200 000)."""
+    import trimesh
+
+    from inkedu.shapes import torus
+
+    v, f = torus(3.0, 1.0, 450, 225)
+    p = tmp_path_factory.mktemp("big") / "big_torus.ply"
+    trimesh.Trimesh(v, f, process=False).export(p)
+    return p
+
+
+def test_quiet_silences_every_bar_even_the_renderers_curvature(big_mesh, tmp_path):
+    out = tmp_path / "q.png"
+    env = dict(os.environ, TQDM_MININTERVAL="0")
+    res = subprocess.run([sys.executable, "-m", "inkedu", "render", str(big_mesh), "-s", "48", "-q",
+                          "-o", str(out)], capture_output=True, text=True, cwd=REPO, env=env, timeout=600)
+    assert res.returncode == 0, res.stderr
+    assert res.stderr == "", res.stderr  # before: "inkedu curvature: ...%|..." under -q
+    assert res.stdout.strip() == str(out)
+
+
+def test_without_quiet_the_big_steps_show_their_bars(big_mesh, tmp_path):
+    res = subprocess.run([sys.executable, "-m", "inkedu", "render", str(big_mesh), "-s", "48",
+                          "-o", str(tmp_path / "v.png")], capture_output=True, text=True, cwd=REPO,
+                         timeout=600)
+    assert res.returncode == 0, res.stderr
+    assert "inkedu curvature" in res.stderr
+
+
+def test_an_ascii_stdout_still_reports_a_non_ascii_path(tmp_path):
+    out = tmp_path / "墨 ñ.png"
+    env = dict(os.environ, PYTHONIOENCODING="ascii")
+    res = subprocess.run([sys.executable, "-m", "inkedu", "render", "sphere", "-s", "32", "-q",
+                          "-o", str(out)], capture_output=True, text=True, cwd=REPO, env=env,
+                         encoding="ascii", errors="strict", timeout=300)
+    assert res.returncode == 0, res.stderr
+    assert out.exists()
+    assert res.stderr == ""
+    assert res.stdout.strip().endswith(r"\u58a8 \xf1.png")
+
+
+def test_a_16_bit_ramp_image_renders_like_its_8_bit_twin(capsys, tmp_path):
+    ramp = np.linspace(0.0, 1.0, 64)[:, None] * np.ones((1, 4))
+    Image.fromarray(np.round(ramp * 65535).astype(np.uint16)).save(tmp_path / "g16.png")
+    Image.fromarray(np.round(ramp * 255).astype(np.uint8)).save(tmp_path / "g8.png")
+    for name in ("g16", "g8"):
+        code, _, err = run(capsys, "render", "torus", "-s", "48", "--ramp-image", str(tmp_path / f"{name}.png"),
+                           "-o", str(tmp_path / f"{name}_out.png"))
+        assert code == 0, err
+    a = np.asarray(Image.open(tmp_path / "g16_out.png"))
+    b = np.asarray(Image.open(tmp_path / "g8_out.png"))
+    np.testing.assert_array_equal(a, b)
+
+
+def test_a_huge_ramp_image_is_one_line(capsys, tmp_path):
+    Image.new("L", (4, 20000), 128).save(tmp_path / "huge.png")
+    code, _, err = run(capsys, "render", "torus", "-s", "32", "--ramp-image", str(tmp_path / "huge.png"),
+                       "-o", str(tmp_path / "x.png"))
+    assert_one_line_error(code, err, 2, match="16384")
+
+
+def test_a_far_distance_is_one_line_without_warnings(capsys, tmp_path):
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        code, _, err = run(capsys, "render", "torus", "-s", "32", "--distance", "1e300",
+                           "-o", str(tmp_path / "x.png"))
+    assert_one_line_error(code, err, 2, match="distance")

@@ -481,3 +481,98 @@ def test_face_fits_are_the_least_squares_solutions():
         W = np.diag([1, 2, 1] * 3) ** 0.5
         x4 = np.linalg.lstsq(W @ np.array(A4), W @ np.array(y4), rcond=None)[0]
         np.testing.assert_allclose([c[i] for c in C], x4, rtol=1e-8, atol=1e-10)
+
+
+# ---------------------------------------------------------------- scale (issue 15)
+@pytest.mark.parametrize("s", [1e-140, 1e-30, 1e30, 1e100, 1e150, 3e152])
+def test_curvature_is_correct_at_extreme_scales(s):
+    import warnings
+
+    m = trimesh.creation.icosphere(3)
+    ref = curvature.compute(m, cache=False)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # no overflow warning, no silent zeros
+        c = curvature.compute((m.vertices * s, m.faces), cache=False)
+    check_sane(c, cameras=((0, 0, 10 * s), (3 * s, -4 * s, s)))
+    np.testing.assert_allclose(c.k_max * s, ref.k_max, rtol=1e-9)     # k ∝ 1/s
+    np.testing.assert_allclose(c.k_min * s, ref.k_min, rtol=1e-9)
+    np.testing.assert_allclose(c.point_areas / s / s, ref.point_areas, rtol=1e-9)  # ∝ s²
+    np.testing.assert_allclose(c.dcurv * s * s, ref.dcurv, rtol=1e-6, atol=1e-9)  # ∝ 1/s²
+    assert c.feature_size / s == pytest.approx(ref.feature_size, rel=1e-12)        # ∝ s
+    np.testing.assert_allclose(c.normals, ref.normals, atol=1e-12)
+
+
+@pytest.mark.parametrize("s", [1e-160, 1e160, 1e300])
+def test_curvature_refuses_sizes_a_float64_cannot_hold(s):
+    m = trimesh.creation.icosphere(2)
+    with pytest.raises(MeshError, match="scale the mesh|Scale the mesh"):
+        curvature.compute((m.vertices * s, m.faces), cache=False)
+
+
+def test_power_of_two_scaling_is_exact_for_ordinary_meshes():
+    # an ordinary mesh computes at extent ~1: the result must be bit-for-bit the
+    # same as the same mesh scaled by a power of two, scaled back
+    m = trimesh.creation.icosphere(3)
+    a = curvature.compute(m, cache=False)
+    b = curvature.compute((m.vertices * 2.0**40, m.faces), cache=False)
+    np.testing.assert_array_equal(b.k_max * 2.0**40, a.k_max)
+    np.testing.assert_array_equal(b.dcurv * 2.0**80, a.dcurv)
+
+
+def test_sliver_faces_never_give_negative_point_areas():
+    V = np.zeros((7, 3))
+    V[0] = [0, 6.97004093e-26, -8.19619472e-42]
+    V[6] = [0, 0, 1]
+    c = curvature.compute((V, np.array([[0, 1, 6]])), cache=False)
+    assert np.all(c.point_areas >= 0)
+
+
+def _reference_smoothing(c, iterations):
+    """rtsc's 1-ring tensor smoothing written out plainly (all edges at once)."""
+    from inkedu.curvature.derivative import project_dcurv, rotate_dcurv
+    from inkedu.curvature.tensor import diagonalize
+
+    f = c.faces
+    a, b = np.r_[f[:, 0], f[:, 1], f[:, 2]], np.r_[f[:, 1], f[:, 2], f[:, 0]]
+    e = {(min(i, j), max(i, j)) for i, j in zip(a.tolist(), b.tolist()) if i != j}
+    lo, hi = np.array(sorted(e)).T
+    dst, src = np.r_[lo, hi], np.r_[hi, lo]
+    n, A, N = len(c), c.point_areas, c.normals
+    X, Y, k1, k2, C = c.dir_max, c.dir_min, c.k_max, c.k_min, c.dcurv
+    ndot = np.einsum("ij,ij->i", N[dst], N[src])
+    w = A[src] * np.maximum(ndot, 0.0)
+    wsum = A + np.bincount(dst, w, n)
+    den = np.where(1.0 + ndot > 0, 1.0 + ndot, 1.0)
+    for _ in range(iterations):
+        d = lambda P, Q: np.einsum("ij,ij->i", P[dst], Q[src])  # noqa: E731
+        nx_, ny_ = d(N, X) / den, d(N, Y) / den
+        u1, v1 = d(X, X) - nx_ * d(X, N), d(X, Y) - ny_ * d(X, N)
+        u2, v2 = d(Y, X) - nx_ * d(Y, N), d(Y, Y) - ny_ * d(Y, N)
+        K1, K2 = k1[src], k2[src]
+        ku = (A * k1 + np.bincount(dst, w * (K1 * u1 * u1 + K2 * v1 * v1), n)) / wsum
+        kuv = np.bincount(dst, w * (K1 * u1 * u2 + K2 * v1 * v2), n) / wsum
+        kv = (A * k2 + np.bincount(dst, w * (K1 * u2 * u2 + K2 * v2 * v2), n)) / wsum
+        dc = project_dcurv(tuple(C[src].T), (u1, v1, u2, v2))
+        cd = np.stack([(A * C[:, i] + np.bincount(dst, w * dc[i], n)) / wsum for i in range(4)], 1)
+        k1, k2, cs, sn = diagonalize(ku, kuv, kv)
+        X, Y = cs[:, None] * X + sn[:, None] * Y, cs[:, None] * Y - sn[:, None] * X
+        C = rotate_dcurv(cd, cs, sn)
+    return k1, k2, C
+
+
+def test_blocked_smoothing_matches_the_plain_formula():
+    import inkedu
+    from inkedu.curvature import smooth
+
+    c = curvature.compute(inkedu.data.load("rock"), cache=False)
+    old = smooth.CHUNK
+    try:
+        smooth.CHUNK = 1000  # many blocks, so block edges are crossed
+        s = c.smoothed(2)
+    finally:
+        smooth.CHUNK = old
+    k1, k2, C = _reference_smoothing(c, 2)
+    np.testing.assert_allclose(s.k_max, k1, rtol=1e-10, atol=1e-10)
+    np.testing.assert_allclose(s.k_min, k2, rtol=1e-10, atol=1e-10)
+    scale = np.abs(C).max()
+    np.testing.assert_allclose(s.dcurv[:, [0, 3]] ** 2, C[:, [0, 3]] ** 2, rtol=1e-6, atol=1e-9 * scale**2)

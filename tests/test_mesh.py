@@ -232,3 +232,75 @@ def test_open_surface_keeps_the_majority_winding():
     mesh = load_mesh((mountain.vertices, faces))
     assert report(mesh).flipped_faces == 100
     np.testing.assert_array_equal(mesh.faces, mountain.faces)
+
+
+# ---- scale: the same mesh loads the same way at any size (issue 15) ----------------
+
+SCALES = [1e-300, 1e-150, 1e-30, 1e-20, 1e-11, 1e-9, 1e-3, 1.0, 1e3, 1e11, 1e20, 1e30, 1e154, 1e200, 1e300]
+
+
+@pytest.mark.parametrize("scale", SCALES)
+def test_an_icosphere_keeps_its_vertices_and_topology_at_any_scale(scale):
+    import warnings
+
+    s = trimesh.creation.icosphere(subdivisions=3)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # no overflow/underflow RuntimeWarning either
+        mesh = load_mesh((s.vertices * scale, s.faces))
+    rep = report(mesh)
+    assert len(mesh.vertices) == 642 and len(mesh.faces) == 1280
+    np.testing.assert_array_equal(mesh.faces, s.faces)  # same topology, same winding
+    assert rep.merged_vertices == 0 and rep.collapsed_faces == 0
+    assert rep.watertight and rep.degenerate_faces == 0 and not rep.inverted
+
+
+@pytest.mark.parametrize("scale", [1e-30, 1e-9, 1.0, 1e11, 1e30, 1e200])
+def test_merging_is_relative_to_the_mesh_size(scale, tetra):
+    v, f = tetra
+    near = v[0] + 1e-10  # 1e-10 of the size: a seam duplicate, merged
+    far = v[0] + 1e-5    # 1e-5 of the size: a distinct vertex, kept
+    v2 = np.vstack([v, near, far]) * scale
+    f2 = np.vstack([f, [[4, 1, 2], [5, 2, 1]]])
+    rep = report(load_mesh((v2, f2)))
+    assert rep.merged_vertices == 1
+    assert rep.n_vertices == 5
+
+
+@pytest.mark.parametrize("scale", [1e-200, 1e160, 1e300])
+def test_inside_out_meshes_are_turned_outward_at_extreme_scales(scale):
+    s = trimesh.creation.icosphere(subdivisions=2)
+    mesh = load_mesh((s.vertices * scale, s.faces[:, ::-1]))
+    assert report(mesh).inverted
+    np.testing.assert_array_equal(mesh.faces, s.faces)
+
+
+def test_coordinates_near_the_float_limit_load(tetra):
+    v, f = tetra
+    mesh = load_mesh(((v - 0.5) * 1.7e308 * 2, f))  # the box spans 3.4e308: more than the largest float
+    assert report(mesh).watertight and not report(mesh).inverted
+
+
+def test_load_mesh_shows_a_progress_bar_only_when_asked(capsys):
+    s = trimesh.creation.icosphere(subdivisions=2)
+    load_mesh(s, progress=True)
+    assert "inkedu load" in capsys.readouterr().err
+    load_mesh(s, progress=False)
+    load_mesh(s)  # small: no bar by default
+    assert capsys.readouterr().err == ""
+
+
+def test_report_of_a_messy_mesh_matches_trimesh(tetra):
+    # counts from the one-sort edge table agree with trimesh's own analysis
+    rock = inkedu.data.load("rock")
+    rng = np.random.default_rng(1)
+    f = rock.faces.copy()
+    f = np.vstack([f[rng.random(len(f)) > 0.02], f[:50]])  # holes and 50 duplicate faces
+    rep = report(load_mesh((rock.vertices, f), prepare=False))
+    tm = trimesh.Trimesh(rock.vertices, f, process=False)
+    edges = np.sort(tm.edges, axis=1)
+    _, counts = np.unique(edges, axis=0, return_counts=True)
+    assert rep.boundary_edges == int((counts == 1).sum())
+    assert rep.nonmanifold_edges == int((counts > 2).sum())
+    assert rep.duplicate_faces == 50
+    assert rep.bodies == len(trimesh.graph.connected_components(tm.face_adjacency, nodes=np.arange(len(f)),
+                                                                min_len=1))

@@ -138,3 +138,59 @@ def test_public_names():
     import inkedu
 
     assert inkedu.InkRamp is InkRamp and inkedu.ToonRamp is ToonRamp
+
+
+# ---- ramp images at their real depth (issue 15) -------------------------------------
+
+def _ramp_values(n=256, w=8):
+    return np.linspace(0.0, 1.0, n)[:, None] * np.ones((1, w))
+
+
+def test_a_16_bit_png_ramp_keeps_its_grey_levels(tmp_path):
+    from PIL import Image
+
+    g = np.round(_ramp_values() * 65535).astype(np.uint16)
+    p = tmp_path / "g16.png"
+    Image.fromarray(g).save(p)
+    assert Image.open(p).mode.startswith("I")
+    img = InkRamp.from_image(p).image()
+    expected = np.round(_ramp_values() * 255).astype(np.uint8)
+    np.testing.assert_array_equal(img, expected)  # not a 0/255 texture
+
+
+def test_a_float_tiff_ramp_keeps_its_grey_levels(tmp_path):
+    from PIL import Image
+
+    p = tmp_path / "f32.tif"
+    Image.fromarray(_ramp_values().astype(np.float32), mode="F").save(p)
+    img = InkRamp.from_image(p).image()
+    np.testing.assert_array_equal(img, np.round(_ramp_values() * 255).astype(np.uint8))  # not 0/1
+    assert 0.45 < (img < 128).mean() < 0.55
+
+
+def test_uint16_arrays_are_read_at_16_bits():
+    g = np.round(_ramp_values() * 65535).astype(np.uint16)
+    np.testing.assert_array_equal(InkRamp.from_image(g).image(),
+                                  np.round(_ramp_values() * 255).astype(np.uint8))
+
+
+@pytest.mark.parametrize("bad", [
+    np.array([[None]]), np.array([["a", "b"]]), np.ones((4, 4), dtype=bool), np.full((3, 3), 300),
+    np.full((3, 3), -1), np.zeros((16385, 2), np.uint8), np.zeros((2, 16385, 3), np.uint8),
+    np.zeros((0, 4)), np.zeros((4, 4, 2)), np.array([[np.nan]]), np.zeros(5),
+], ids=["None", "str", "bool", "300", "neg", "tall", "wide", "empty", "2ch", "nan", "1d"])
+def test_bad_ramp_arrays_are_refused_clearly(bad):
+    with pytest.raises(ParameterError):
+        InkRamp.from_image(bad)
+
+
+def test_a_ramp_image_larger_than_gl_allows_is_refused_in_one_line(tmp_path):
+    from PIL import Image
+
+    from inkedu.ramp import MAX_TEXTURE_SIZE
+
+    p = tmp_path / "huge.png"
+    Image.new("L", (4, MAX_TEXTURE_SIZE + 1), 200).save(p)
+    with pytest.raises(ParameterError, match=str(MAX_TEXTURE_SIZE)) as info:
+        InkRamp.from_image(p)
+    assert "\n" not in str(info.value)
