@@ -67,7 +67,7 @@ def bumpy_torus(faces: int, shuffle: bool = False, seed: int = 0):
 
     from inkedu.shapes import torus
 
-    nm = max(3, int(round((faces / 4) ** 0.5)))
+    nm = max(3, round((faces / 4) ** 0.5))
     v, f = torus(3.0, 1.0, 2 * nm, nm)
     rng = np.random.default_rng(seed)
     ang = np.arctan2(v[:, 1], v[:, 0])
@@ -124,13 +124,12 @@ def _peak_gb() -> float:
 # ------------------------------------------------------------------ worker
 def worker(path: str, size: int) -> dict:
     import numpy as np
+    import scipy.sparse.csgraph  # noqa: F401  (imports are not what the steps time)
+    import trimesh  # noqa: F401
 
     import inkedu
     from inkedu import curvature, shading
     from inkedu.render.renderer import InkRenderer, cache_friendly_order
-
-    import scipy.sparse.csgraph  # noqa: F401  (imports are not what the steps time)
-    import trimesh  # noqa: F401
 
     row = {"steps": {}}
     exact = _reset_peak()

@@ -323,8 +323,12 @@ CASES += [
 ]
 
 # ---------------------------------------------------------------- ramps
+def _ramp(kw):
+    return lambda tmp: InkRamp(**kw)
+
+
 CASES += [
-    (f"ramp-{name}", (lambda kw: lambda tmp: InkRamp(**kw))(kw), ParameterError)
+    (f"ramp-{name}", _ramp(kw), ParameterError)
     for name, kw in [("stroke>1", {"stroke_width": 1.5}), ("stroke-nan", {"stroke_width": math.nan}),
                      ("softness<0", {"softness": -0.1}), ("filter", {"filter": "cubic"}),
                      ("tones=1", {"tones": 1}), ("tones-bad", {"tones": [0.5, 7]}), ("paper-str", {"paper": "white"}),
@@ -478,7 +482,8 @@ def test_hostile_input(case_id, action, expected, tmp_path, no_network, request)
         if isinstance(action, tuple) and action[0] == "render":
             r = request.getfixturevalue("renderer")
             _, mesh, kw = action
-            call = lambda tmp: r.render(mesh, **kw)  # noqa: E731
+            def call(tmp, r=r, mesh=mesh, kw=kw):
+                return r.render(mesh, **kw)
         else:
             call = action
         if isinstance(expected, type) and issubclass(expected, BaseException):
