@@ -279,18 +279,23 @@ def _stable_order(keys) -> np.ndarray:
         used += nb
     groups.append(cur)
     order = None
+    index = np.arange(n, dtype=np.int64)
     for grp in groups:
-        packed = np.zeros(n, dtype=np.int64)
+        packed = None
         shift = 0
         for values, nb in grp:
             col = values if order is None else np.take(values, order)
-            packed |= col.astype(np.int64) << np.int64(shift)
+            col = col.astype(np.int64)  # a fresh array: shifted and or-ed in place below
+            if shift:
+                col <<= np.int64(shift)
+            packed = col if packed is None else np.bitwise_or(packed, col, out=packed)
             shift += nb
         if shift + ib <= 63:
             packed <<= np.int64(ib)
-            packed |= np.arange(n, dtype=np.int64)
+            packed |= index
             packed.sort()
-            p = packed & np.int64((1 << ib) - 1)
+            packed &= np.int64((1 << ib) - 1)
+            p = packed
         else:  # one key wider than a packed sort allows
             p = np.argsort(packed, kind="stable")
         order = p if order is None else np.take(order, p)
@@ -319,6 +324,16 @@ class _Edges:
         return int(np.count_nonzero(self.counts > 2))
 
 
+def _duplicate_count(faces: np.ndarray) -> int:
+    """How many faces repeat the vertex set of an earlier face (few faces: any method)."""
+    if len(faces) < 2:
+        return 0
+    fs = np.sort(faces, axis=1)
+    order = np.lexsort(fs.T[::-1])
+    srt = fs[order]
+    return int(np.count_nonzero(np.all(srt[1:] == srt[:-1], axis=1)))
+
+
 def _edges(faces: np.ndarray, n: int) -> _Edges:
     m = len(faces)
     f = faces.astype(np.int64, copy=False)
@@ -330,13 +345,17 @@ def _edges(faces: np.ndarray, n: int) -> _Edges:
     del a, b
     vb = _bits(n)
     order = _stable_order([(lo, vb), (hi, vb)])
-    lo_s, hi_s = np.take(lo, order), np.take(hi, order)
+    key = lo * np.int64(n)
+    key += hi
+    del lo, hi
+    key_s = np.take(key, order)
+    del key
     new = np.empty(len(order), dtype=bool)
     new[0] = True
-    np.not_equal(lo_s[1:], lo_s[:-1], out=new[1:])
-    new[1:] |= hi_s[1:] != hi_s[:-1]
-    del lo_s, hi_s
+    np.not_equal(key_s[1:], key_s[:-1], out=new[1:])
+    del key_s
     starts = np.flatnonzero(new)
+    del new
     counts = np.diff(np.append(starts, len(order)))
     pair = starts[counts == 2]
     ha, hb = np.take(order, pair), np.take(order, pair + 1)
@@ -345,19 +364,20 @@ def _edges(faces: np.ndarray, n: int) -> _Edges:
     ha, hb, fa, fb = ha[keep], hb[keep], fa[keep], fb[keep]
     disagree = np.take(forward, ha) == np.take(forward, hb)  # neighbours agree when they walk it in opposite directions
 
-    # duplicate faces: same vertex set.  Such faces share the edge of their two
-    # smallest corners and have the same third corner; sort (edge id, third).
-    edge_id = np.empty(len(order), dtype=np.int64)
-    edge_id[order] = np.cumsum(new) - 1
-    del new
-    fs = np.sort(f, axis=1)
-    lo3, hi3 = lo.reshape(m, 3), hi.reshape(m, 3)
-    corner = np.argmax((lo3 == fs[:, :1]) & (hi3 == fs[:, 1:2]), axis=1)
-    del lo, hi, lo3, hi3
-    eid = np.take(edge_id, 3 * np.arange(m) + corner)
-    key = _stable_order([(eid, _bits(len(order))), (fs[:, 2], vb)])
-    k_e, k_t = np.take(eid, key), np.take(fs[:, 2], key)
-    duplicate = int(np.count_nonzero((k_e[1:] == k_e[:-1]) & (k_t[1:] == k_t[:-1])))
+    # duplicate faces (same vertex set) share every edge: across a manifold edge
+    # the two faces then have the same third corner; across a non-manifold edge
+    # anything goes.  Only those candidates are compared.
+    third = f[:, [2, 0, 1]].ravel()  # the corner opposite half-edge h
+    same = np.take(third, ha) == np.take(third, hb)
+    cand = [fa[same], fb[same]]
+    multi = np.flatnonzero(counts > 2)
+    if len(multi):
+        runs = np.repeat(starts[multi], counts[multi]) + (np.arange(int(counts[multi].sum()))
+                                                           - np.repeat(np.cumsum(counts[multi]) - counts[multi],
+                                                                       counts[multi]))
+        cand.append(np.take(order, runs) // 3)
+    cand = np.unique(np.concatenate(cand)) if any(len(c) for c in cand) else np.zeros(0, np.int64)
+    duplicate = _duplicate_count(f[cand]) if len(cand) else 0
     if duplicate:  # two copies of a face share all three edges: one link per face pair
         pk = _stable_order([(np.minimum(fa, fb), _bits(m)), (np.maximum(fa, fb), _bits(m))])
         lo_f, hi_f = np.minimum(fa, fb)[pk], np.maximum(fa, fb)[pk]
@@ -574,6 +594,16 @@ def _merge_map(vn: np.ndarray, referenced: np.ndarray) -> tuple[np.ndarray, np.n
         q = np.rint((p - p.min(axis=0)) / step).astype(np.int64)
     else:  # every vertex at one point
         q = np.zeros(p.shape, dtype=np.int64)
+    # fast path: equal cells have equal hashes, so distinct sorted hashes prove
+    # that nothing merges (the usual case for an indexed file)
+    h = q[:, 0] * np.int64(-7046029254386353131)
+    h ^= q[:, 1] * np.int64(-4658895280553007687)
+    h ^= q[:, 2] * np.int64(1442695040888963407)
+    h.sort()
+    if not np.any(h[1:] == h[:-1]):
+        new_index[idx] = np.arange(len(idx))
+        return idx, new_index
+    del h
     qb = _bits(int(q.max()) + 1)
     order = _stable_order([(q[:, 0], qb), (q[:, 1], qb), (q[:, 2], qb)])
     qs = q[order]
