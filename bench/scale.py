@@ -29,6 +29,10 @@ does not count against the next):
 Imports (numpy, trimesh, scipy, inkedu) happen before the first step; the GL
 context is made by ``InkRenderer(...)`` before ``first frame`` (not timed).
 
+Wall time and CPU time (``time.process_time``, all threads of the process,
+llvmpipe's rasteriser threads included) are both printed: on a shared
+machine the wall time grows with the load, the CPU time much less.
+
 Peak memory per step: the process's peak resident set size (``VmHWM``)
 *during that step*: on Linux the high-water mark is reset before each step
 by writing ``5`` to ``/proc/self/clear_refs`` (kernel >= 4.0), so each
@@ -138,9 +142,9 @@ def worker(path: str, size: int) -> dict:
     def step(name, fn):
         if exact:
             _reset_peak()
-        t = time.perf_counter()
+        t, c = time.perf_counter(), time.process_time()
         out = fn()
-        row["steps"][name] = (time.perf_counter() - t, _peak_gb())
+        row["steps"][name] = (time.perf_counter() - t, _peak_gb(), time.process_time() - c)
         return out
 
     mesh = step("load", lambda: inkedu.load_mesh(path, progress=False))
@@ -171,8 +175,8 @@ def worker(path: str, size: int) -> dict:
 
 
 # ------------------------------------------------------------------ driver
-def _fmt_row(label, t, gb, exact):
-    return f"| {label} | {t:.2f} s | {gb:.2f} GB{'' if exact else '*'} |"
+def _fmt_row(label, t, gb, cpu, exact):
+    return f"| {label} | {t:.2f} s | {cpu:.2f} s | {gb:.2f} GB{'' if exact else '*'} |"
 
 
 def main(argv=None):
@@ -214,17 +218,18 @@ def main(argv=None):
             st = row["steps"]
             exact = row["peak_per_step"]
             total = st["load"][0] + st["curvature"][0] + st["first frame"][0]
+            cpu = st["load"][2] + st["curvature"][2] + st["first frame"][2]
             peak = max(st[k][1] for k in ("load", "curvature", "first frame"))
             print(f"\n## {row['faces']:,} faces, {row['vertices']:,} vertices\n")
-            print("| step | time | peak RSS during the step |")
-            print("| --- | --- | --- |")
+            print("| step | wall time | CPU time | peak RSS during the step |")
+            print("| --- | --- | --- | --- |")
             for name in ("load", "curvature", "smoothing", "first frame", "frame 2", "morton", "auto gain"):
                 label = {"morton": "  (renderer part) morton order",
                          "auto gain": "  (renderer part) auto gain, 14 views",
                          "smoothing": "smoothing (1 iteration)",
                          "first frame": "first frame (incl. smoothing, morton, gain, upload)"}.get(name, name)
                 print(_fmt_row(label, *st[name], exact))
-            line = (f"load + curvature + first frame: {total:.2f} s, peak {peak:.2f} GB; "
+            line = (f"load + curvature + first frame: {total:.2f} s wall ({cpu:.2f} s CPU), peak {peak:.2f} GB; "
                     f"smoothing / curvature = {st['smoothing'][0] / st['curvature'][0]:.2f}")
             goal = GOAL.get(n)
             if goal:

@@ -85,10 +85,11 @@ def main(argv=None):
     with inkedu.InkRenderer(*SIZE) as r:
         if a.write:
             hashes = render_all(_old_render(r))
+            from inkedu.io import atomic_write
+
             GOLDEN.parent.mkdir(parents=True, exist_ok=True)
-            tmp = GOLDEN.with_suffix(".json.tmp")
-            tmp.write_text(json.dumps({"size": SIZE, "hashes": hashes}, indent=1, sort_keys=True) + "\n")
-            tmp.replace(GOLDEN)
+            with atomic_write(GOLDEN, "w") as fh:
+                fh.write(json.dumps({"size": SIZE, "hashes": hashes}, indent=1, sort_keys=True) + "\n")
             print(f"wrote {len(hashes)} hashes to {GOLDEN}")
             return 0
         ref = json.loads(GOLDEN.read_text())["hashes"]
