@@ -90,8 +90,11 @@ def run(vertices, faces, progress=None):
     bounds = [(s, min(s + CHUNK, nf)) for s in range(0, nf, CHUNK)]
     bar = _bar(nf, len(bounds), progress)
     try:
+        # one buffer for the per-corner terms of all three passes: fresh pages of a
+        # big array cost as much as filling them (page faults), so they are reused
+        buf = np.empty((4, 3, nf))
         # ---- pass 1: normals and areas
-        cn = np.empty((3, 3, nf))            # normal contributions, per corner
+        cn = buf[:3]                         # normal contributions, per corner
         corner_area = np.empty((3, nf))
         for s, e in bounds:
             fT = fT_all[:, s:e]
@@ -108,7 +111,7 @@ def run(vertices, faces, progress=None):
         inv_pa = np.divide(1.0, pa, out=np.zeros_like(pa), where=pa > 0.0)
 
         # ---- pass 2: curvature tensors
-        kc = np.empty((3, 3, nf))            # weighted (ku, kuv, kv), per corner
+        kc = buf[:3]                         # weighted (ku, kuv, kv), per corner
         saved = []
         dropped = 0
         for s, e in bounds:
@@ -134,7 +137,7 @@ def run(vertices, faces, progress=None):
         bar.update()
 
         # ---- pass 3: derivative tensors
-        cc = np.empty((4, 3, nf))            # weighted dcurv, per corner
+        cc = buf                             # weighted dcurv, per corner
         for (s, e), (ff, Q, wt) in zip(bounds, saved):
             fT = fT_all[:, s:e]
             Qp = D.principal_rotations(Q, np.take(cphi, fT), np.take(sphi, fT))
@@ -146,7 +149,7 @@ def run(vertices, faces, progress=None):
             bar.update()
         saved.clear()
         cacc = [F._scatter(idx, cc[i], nv) for i in range(4)]
-        del cc
+        del cc, buf
     finally:
         bar.close()
 
