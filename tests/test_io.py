@@ -119,8 +119,10 @@ def test_full_disk_leaves_the_old_file_intact(tmp_path, monkeypatch, what):
 
 # ---------------------------------------------------------------- real signals
 _WRITER = textwrap.dedent("""
-    import sys, numpy as np
+    import signal, sys, numpy as np
     from inkedu import figures, cli
+    # a background job starts with SIGINT ignored; a user's terminal does not
+    signal.signal(signal.SIGINT, signal.default_int_handler)
     out = sys.argv[1]
     # random pixels: PNG compression takes seconds, long enough to be interrupted
     img = np.random.default_rng(0).integers(0, 255, (5000, 5000, 3), dtype=np.uint8)
