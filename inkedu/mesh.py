@@ -203,12 +203,17 @@ def validate_arrays(vertices, faces, *, what: str = "mesh") -> tuple[np.ndarray,
             f_raw != np.round(f_raw)
         ):
             raise MeshError(f"{what}: faces must hold whole-number vertex indices")
-    f = f_raw.astype(np.int64)
-    if f.min() < 0 or f.max() >= v.shape[0]:
+    f = f_raw.astype(np.int64)  # a copy: the mesh never shares the caller's face array
+    lo, hi = int(f.min()), int(f.max())
+    if lo < 0 or hi >= v.shape[0]:
         raise MeshError(
             f"{what}: face indices must lie in [0, {v.shape[0] - 1}] (there are "
-            f"{v.shape[0]} vertices), found {f.min()}..{f.max()}"
+            f"{v.shape[0]} vertices), found {lo}..{hi}"
         )
+    with np.errstate(over="ignore", invalid="ignore"):
+        total = v.sum()
+    if np.isfinite(total):  # one pass in the usual case (a NaN or inf makes the sum non-finite)
+        return v, f
     bad = ~np.isfinite(v).all(axis=1)
     if bad.any():
         raise MeshError(
@@ -336,16 +341,19 @@ def _duplicate_count(faces: np.ndarray) -> int:
 
 def _edges(faces: np.ndarray, n: int) -> _Edges:
     m = len(faces)
-    f = faces.astype(np.int64, copy=False)
+    f = faces.astype(np.int32 if n < 2**31 else np.int64, copy=False)  # half the bytes to move
     a = f.ravel()
-    b = f[:, [1, 2, 0]].ravel()
+    b = np.empty_like(a)  # b[3f + c] = faces[f, c + 1]: two strided copies, no fancy index
+    b[:-1] = a[1:]
+    b[2::3] = a[0::3]
     lo = np.minimum(a, b)
     hi = np.maximum(a, b)
     forward = a < b
     del a, b
     vb = _bits(n)
     order = _stable_order([(lo, vb), (hi, vb)])
-    key = lo * np.int64(n)
+    key = lo.astype(np.int64)
+    key *= np.int64(n)
     key += hi
     del lo, hi
     key_s = np.take(key, order)
@@ -367,7 +375,10 @@ def _edges(faces: np.ndarray, n: int) -> _Edges:
     # duplicate faces (same vertex set) share every edge: across a manifold edge
     # the two faces then have the same third corner; across a non-manifold edge
     # anything goes.  Only those candidates are compared.
-    third = f[:, [2, 0, 1]].ravel()  # the corner opposite half-edge h
+    a = f.ravel()
+    third = np.empty_like(a)  # the corner opposite half-edge h: faces[f, c + 2]
+    third[1:] = a[:-1]
+    third[0::3] = a[2::3]
     same = np.take(third, ha) == np.take(third, hb)
     cand = [fa[same], fb[same]]
     multi = np.flatnonzero(counts > 2)
@@ -414,12 +425,10 @@ def _face_geometry(vn: np.ndarray, faces: np.ndarray):
     centre = vn.mean(axis=0)
     for s in range(0, m, _CHUNK):
         t = np.take(vn, faces[s:s + _CHUNK], axis=0)  # (k, 3, 3)
-        p0 = t[:, 0] - centre
-        p1 = t[:, 1] - centre
-        p2 = t[:, 2] - centre
         c = np.cross(t[:, 1] - t[:, 0], t[:, 2] - t[:, 0])
         area2[s:s + _CHUNK] = np.sqrt(np.einsum("ij,ij->i", c, c))
-        vol[s:s + _CHUNK] = np.einsum("ij,ij->i", p0, np.cross(p1, p2))
+        # (p0-o).((p1-o) x (p2-o)) = (p0-o).((p1-p0) x (p2-p0)): the same cross product
+        vol[s:s + _CHUNK] = np.einsum("ij,ij->i", t[:, 0] - centre, c)
     return area2, vol
 
 
