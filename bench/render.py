@@ -155,7 +155,9 @@ def main(argv=None):
                 print(f"target a {st} frame <= 1.5x a line frame (512², >= 100K faces): worst {max(vs):.2f}x "
                       f"{'OK' if max(vs) <= 1.5 else 'MISSED'}")
     if a.json:
-        with open(a.json, "w") as fh:
+        from inkedu.io import atomic_write
+
+        with atomic_write(a.json, "w") as fh:
             json.dump(rows, fh, indent=1)
     return rows
 

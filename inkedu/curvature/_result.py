@@ -128,8 +128,13 @@ class Curvature:
             r = self._aux["length"] = scale_length(self.vertices)
         return r
 
-    def _soa(self):
-        """Contiguous component arrays for :func:`inkedu.curvature.view.per_view`."""
+    def soa(self) -> dict:
+        """Contiguous per-vertex component arrays, the input of :func:`inkedu.curvature.view.per_view`.
+
+        Keys ``px py pz nx ny nz xx xy xz yx yy yz k1 k2 c0 c1 c2 c3`` (position,
+        normal, dir_max, dir_min, k_max, k_min, dcurv), each ``(n,)`` float64,
+        read-only, built once.
+        """
         soa = self._aux.get("soa")
         if soa is None:
             c = np.ascontiguousarray
@@ -187,7 +192,7 @@ class Curvature:
         True
         """
         position = getattr(camera, "position", camera)
-        pv = _per_view(self._soa(), position, self.feature_size, sug_thresh, length=self.length)
+        pv = _per_view(self.soa(), position, self.feature_size, sug_thresh, length=self.length)
         if isinstance(smooth, bool) or not isinstance(smooth, (int, np.integer)) or smooth < 0:
             raise ParameterError(f"smooth must be a whole number >= 0, got {smooth!r}")
         smooth = int(smooth)
@@ -255,7 +260,7 @@ class Curvature:
         return self.scale_free(m.value) if scale_free else getattr(self, m.value)
 
     # ----------------------------------------------------------- smoothing
-    def smoothed(self, iterations=1):
+    def smoothed(self, iterations=1, progress=None):
         """A new :class:`Curvature` with 1-ring smoothed tensors.
 
         Curvature and derivative tensors are averaged over the 1-ring
@@ -267,6 +272,9 @@ class Curvature:
         Parameters
         ----------
         iterations : int, default 1
+        progress : bool or None
+            A progress bar (None: only for big meshes; silenced by the
+            command line's ``-q``).
 
         Returns
         -------
@@ -285,7 +293,7 @@ class Curvature:
 
         dmax, dmin, kmax, kmin, dc = smooth_tensors(
             self.normals, self.point_areas, self.dir_max, self.dir_min,
-            self.k_max, self.k_min, self.dcurv, self._edges(), iterations)
+            self.k_max, self.k_min, self.dcurv, self._edges(), iterations, progress=progress)
         out = Curvature(
             vertices=self.vertices, faces=self.faces, normals=self.normals,
             point_areas=self.point_areas, k_max=kmax, k_min=kmin,

@@ -96,6 +96,10 @@ def write_animation(path, frames: Iterable, fps: float = 24.0) -> int:
         Frames per second. GIF stores delays in 1/100 s, so its rate is
         rounded to that.
 
+    The file is written atomically (:mod:`inkedu.io`): until the last frame
+    is in, ``path`` is untouched, and an interrupted or failed write leaves
+    no partial file behind.
+
     Returns
     -------
     int
@@ -116,6 +120,8 @@ def write_animation(path, frames: Iterable, fps: float = 24.0) -> int:
         raise ParameterError(f"fps must be a number, got {fps!r}") from None
     if not (0 < fps <= 1000):
         raise ParameterError(f"fps must be between 0 and 1000, got {fps}")
+    from ..io import atomic_path, atomic_write
+
     path = Path(path)
     n = 0
     shape = None
@@ -135,32 +141,34 @@ def write_animation(path, frames: Iterable, fps: float = 24.0) -> int:
         if not pics:
             raise ParameterError("no frames to write")
         duration = max(int(round(1000.0 / fps / 10.0)) * 10, 10)
-        pics[0].save(path, format="GIF", save_all=True, append_images=pics[1:], duration=duration,
-                     loop=0, optimize=False)
+        with atomic_write(path) as fh:
+            pics[0].save(fh, format="GIF", save_all=True, append_images=pics[1:], duration=duration,
+                         loop=0, optimize=False)
         return n
     import imageio.v2 as iio
 
-    writer = None
-    try:
-        for f in frames:
-            a = as_uint8_image(f, "frame")[:, :, :3]
-            if shape is None:
-                shape = a.shape
-                writer = iio.get_writer(path, format="FFMPEG", mode="I", fps=fps, codec="libx264",
-                                        quality=8, pixelformat="yuv420p", macro_block_size=1,
-                                        ffmpeg_log_level="error")
-            elif a.shape != shape:
-                raise ParameterError(f"all frames must have the same size; got {a.shape} after {shape}")
-            ph, pw = a.shape[0] % 2, a.shape[1] % 2
-            if ph or pw:
-                a = np.pad(a, ((0, ph), (0, pw), (0, 0)), constant_values=255)
-            writer.append_data(a)
-            n += 1
-    finally:
-        if writer is not None:
-            writer.close()
-    if n == 0:
-        raise ParameterError("no frames to write")
+    with atomic_path(path) as tmp:  # ffmpeg needs a file name (and picks the container by suffix)
+        writer = None
+        try:
+            for f in frames:
+                a = as_uint8_image(f, "frame")[:, :, :3]
+                if shape is None:
+                    shape = a.shape
+                    writer = iio.get_writer(tmp, format="FFMPEG", mode="I", fps=fps, codec="libx264",
+                                            quality=8, pixelformat="yuv420p", macro_block_size=1,
+                                            ffmpeg_log_level="error")
+                elif a.shape != shape:
+                    raise ParameterError(f"all frames must have the same size; got {a.shape} after {shape}")
+                ph, pw = a.shape[0] % 2, a.shape[1] % 2
+                if ph or pw:
+                    a = np.pad(a, ((0, ph), (0, pw), (0, 0)), constant_values=255)
+                writer.append_data(a)
+                n += 1
+        finally:
+            if writer is not None:
+                writer.close()
+        if n == 0:
+            raise ParameterError("no frames to write")
     return n
 
 

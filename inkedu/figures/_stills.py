@@ -120,6 +120,8 @@ def save_image(image, path) -> Path:
         ``(h, w)``, ``(h, w, 3)`` or ``(h, w, 4)``.
     path : str or os.PathLike
         ``.png``, ``.jpg``/``.jpeg``, ``.tif``/``.tiff``, ``.bmp`` or ``.webp``.
+        Written atomically (:mod:`inkedu.io`): an interrupted or failed save
+        leaves an existing file as it was.
 
     Returns
     -------
@@ -134,8 +136,11 @@ def save_image(image, path) -> Path:
             f"cannot save an image as {path.suffix or 'a file without suffix'} ({path}); "
             f"use one of {', '.join(IMAGE_FORMATS)}"
         )
+    from ..io import atomic_write
+
     a = as_uint8_image(image)
     if fmt in ("JPEG", "BMP") and a.shape[2] == 4:
         a = a[:, :, :3]
-    Image.fromarray(a).save(path, format=fmt)
+    with atomic_write(path) as fh:  # complete or untouched, never half a file
+        Image.fromarray(a).save(fh, format=fmt)
     return path

@@ -140,21 +140,30 @@ def cache_friendly_order(positions, faces):
     """
     v = np.asarray(positions, dtype=np.float64)
     f = np.asarray(faces, dtype=np.int64)
-    c = v[f].mean(axis=1)
+    m, n = len(f), len(v)
+    c = np.take(v, f, axis=0).mean(axis=1)
     lo = c.min(axis=0)
     span = max(float(np.ptp(c, axis=0).max()), 1e-300)
     q = np.clip(((c - lo) / span * 1023.0).astype(np.int64), 0, 1023)
     code = _spread_bits(q[:, 0]) | (_spread_bits(q[:, 1]) << 1) | (_spread_bits(q[:, 2]) << 2)
-    fo = np.argsort(code, kind="stable")
-    fr = f[fo]
+    fb = max(1, (m - 1).bit_length())
+    if 30 + fb <= 63:  # a stable argsort of the 30-bit codes, as one sort of (code, index) keys
+        key = (code << fb) | np.arange(m, dtype=np.int64)
+        key.sort()
+        fo = key & ((1 << fb) - 1)
+    else:  # pragma: no cover - over 2**33 faces
+        fo = np.argsort(code, kind="stable")
+    fr = np.take(f, fo, axis=0)
     flat = fr.ravel()
-    uniq, first = np.unique(flat, return_index=True)
-    used = uniq[np.argsort(first, kind="stable")]
-    unused = np.setdiff1d(np.arange(len(v)), used, assume_unique=True)
-    perm = np.concatenate([used, unused])
-    inv = np.empty(len(v), dtype=np.int64)
-    inv[perm] = np.arange(len(v))
-    return perm, inv[fr]
+    first = np.full(n, len(flat), dtype=np.int64)  # first use of each vertex; unused ones last
+    np.minimum.at(first, flat, np.arange(len(flat), dtype=np.int64))
+    vb = max(1, (n - 1).bit_length())
+    key = (first << vb) | np.arange(n, dtype=np.int64)
+    key.sort()
+    perm = key & ((1 << vb) - 1)
+    inv = np.empty(n, dtype=np.int64)
+    inv[perm] = np.arange(n)
+    return perm, np.take(inv, fr)
 
 
 @dataclass(frozen=True, eq=False)
@@ -246,14 +255,11 @@ def mesh_attributes(positions, faces, curvature=None, normals=None) -> MeshAttri
             raise MeshError(f"the mesh's {name} have NaN/inf values; clean the mesh with inkedu.load_mesh")
     perm, new_faces = cache_friendly_order(p, f)
     pm = space.point(p) if space.shift != (0.0, 0.0, 0.0) else p / s
-    arrays = {
-        "position": pm[perm].astype(np.float32),
-        "normal": nrm[perm].astype(np.float32),
-        "tangent": tangent[perm].astype(np.float32),
-        "texcoord_0": C[perm, :2].astype(np.float32),
-        "texcoord_1": C[perm, 2:].astype(np.float32),
-        "color_0": color[perm].astype(np.float32),
-    }
+    def up(a):  # np.take: several times faster than fancy row indexing
+        return np.take(a, perm, axis=0).astype(np.float32)
+
+    arrays = {"position": up(pm), "normal": up(nrm), "tangent": up(tangent),
+              "texcoord_0": up(C[:, :2]), "texcoord_1": up(C[:, 2:]), "color_0": up(color)}
     center, radius = bounding_sphere(p)
     return MeshAttributes(arrays=arrays, indices=new_faces.astype(np.uint32), perm=perm, space=space,
                           center=center, radius=radius, length=length, feature_size=fs,
@@ -281,7 +287,7 @@ def cpu_per_view(attrs: MeshAttributes, camera: Camera, needs_curvature: bool) -
         nd = ndotv(attrs.positions, attrs.normals, camera.position)
         z = np.zeros_like(nd)
         data = np.column_stack([nd, z, z, z])
-    data = data[attrs.perm].astype(np.float32)
+    data = np.take(data, attrs.perm, axis=0).astype(np.float32)
     np.nan_to_num(data, copy=False, nan=0.0, posinf=3e38, neginf=-3e38)
     return data
 
