@@ -218,6 +218,17 @@ class InkRamp(RampBase):
         (0 = none).
     seed : int
         Seed of the grain pattern.
+    wash : float in [0, 1]
+        Ink of a light wash above the stroke (grey interiors): the paper
+        fraction ``p(v)`` of the stroke profile is multiplied by
+        ``1 - wash·(1 - v)^wash_falloff``, so the ramp greys toward its
+        stroke end and is paper only at ``v = 1``. In pass 1 (``v = n·v``)
+        this is a wash of form: light where the surface faces the eye,
+        darker toward the silhouette. 0 (default): no wash, the paper's
+        Fig. 4 texture.
+    wash_falloff : float in [0.1, 8]
+        Exponent of ``(1 - v)``: larger values keep the wash nearer the
+        stroke end.
     filter : {"linear", "nearest"}
         Texture filter: ``"linear"`` (the paper's ``GL_LINEAR``, soft strokes)
         or ``"nearest"`` (hard toon-like edges).
@@ -243,11 +254,13 @@ class InkRamp(RampBase):
 
     def __init__(self, stroke_width: float = 0.22, softness: float = 0.12, tones=None,
                  paper=1.0, ink=0.0, pale: float = 0.7, grain: float = 0.0, seed: int = 0,
-                 filter: str = "linear", size=(256, 32)):
+                 filter: str = "linear", size=(256, 32), wash: float = 0.0, wash_falloff: float = 1.0):
         self.stroke_width = _fraction(stroke_width, "stroke_width")
         self.softness = _fraction(softness, "softness")
         self.pale = _fraction(pale, "pale")
         self.grain = _fraction(grain, "grain")
+        self.wash = _fraction(wash, "wash")
+        self.wash_falloff = _fraction(wash_falloff, "wash_falloff", 0.1, 8.0)
         self.filter = _check_filter(filter)
         self.paper_rgb = as_color(paper, "paper")
         self.ink_rgb = as_color(ink, "ink")
@@ -297,6 +310,8 @@ class InkRamp(RampBase):
         v = (np.arange(h) + 0.5) / h
         u = np.arange(w) / (w - 1) if w > 1 else np.zeros(1)  # first column u=0, last u=1
         p = self.profile(v)[:, None]  # (h, 1) paper fraction
+        if self.wash > 0:  # a grey interior: ink over ink, paper fractions multiply
+            p = p * (1.0 - self.wash * (1.0 - v[:, None]) ** self.wash_falloff)
         ink_amount = (1.0 - p) * (1.0 - self.pale * u[None, :])  # (h, w)
         if self.grain > 0:
             rng = np.random.default_rng(self.seed)
@@ -352,6 +367,8 @@ class InkRamp(RampBase):
         self.tones = None
         self.pale = 0.0
         self.grain = 0.0
+        self.wash = 0.0
+        self.wash_falloff = 1.0
         self.seed = 0
         self.filter = _check_filter(filter)
         self._texture = np.ascontiguousarray(arr[::-1])
@@ -367,8 +384,9 @@ class InkRamp(RampBase):
     def __repr__(self):
         if np.isnan(self.stroke_width):
             return f"InkRamp.from_image(<{self.shape[0]}x{self.shape[1]}>, filter={self.filter!r})"
+        wash = f", wash={self.wash:g}" if self.wash > 0 else ""
         return (f"InkRamp(stroke_width={self.stroke_width:g}, softness={self.softness:g}, "
-                f"tones={None if self.tones is None else len(self.tones)}, filter={self.filter!r})")
+                f"tones={None if self.tones is None else len(self.tones)}{wash}, filter={self.filter!r})")
 
 
 class ToonRamp(RampBase):

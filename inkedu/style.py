@@ -19,14 +19,29 @@ Presets
     gain from a robust percentile, a dead zone and fade, 1-ring curvature
     smoothing, a minimum silhouette width in pixels.
 ``wash``
-    Ink wash (水墨): graded ink, a light wash of form, paper, bleed, dry brush
-    and far-pale-near-dark depth (see the ink-wash fields).
+    Ink wash (水墨), the look of the paper's title: the five ink tones
+    (焦浓重淡清, ``ramp_tones="five"``) in both ramps, a light-ink wash of form
+    inside the silhouette (``wash``: pass 1's ramp greys toward the rim), and
+    the screen-space post pass (``shaders/post.frag``): rice paper (grain,
+    relief, warm colour), ink bleeding into the paper around strokes (never
+    across a nearer surface), edge darkening, dry brush (飞白) in dark strokes,
+    crease and depth-discontinuity lines (so CAD rims are inked), and far pale,
+    near dark (远淡近浓).  Tuned with ``bench/look.py`` for every shared mesh:
+    mid-tones >= 25 % of the object, >= 5 tones, contour coverage >= 95 %.
+``xieyi``
+    Bold free-hand brush (写意): thick, wet strokes in continuous ink, little
+    wash (kept near the rim), strong bleed with dark wet edges, heavy dry
+    brush; paper a little warmer and the depth fade weaker than ``wash``.
+
+Every effect of ``wash`` and ``xieyi`` is a field that can be switched off
+(0); ``line`` and ``paper`` have them all off, draw no post pass and keep their
+images byte for byte.
 
 Examples
 --------
 >>> from inkedu import InkStyle
 >>> InkStyle.presets()
-('paper', 'line', 'wash')
+('paper', 'line', 'wash', 'xieyi')
 >>> s = InkStyle.preset("line").replace(stroke_width=0.3)
 >>> s.stroke_width
 0.3
@@ -60,10 +75,18 @@ from . import modes as _modes
 from .errors import ParameterError
 from .ramp import InkRamp, RampBase, ToonRamp, as_color
 
-__all__ = ["InkStyle", "FieldInfo", "StyleTable", "GROUPS"]
+__all__ = ["InkStyle", "FieldInfo", "StyleTable", "GROUPS", "FIVE_TONES", "POST_FIELDS"]
 
 #: The groups fields are shown in, in order.
-GROUPS = ("pass 1", "pass 2", "passes", "texture", "lines", "toon (Eq. 1)", "implementation")
+GROUPS = ("pass 1", "pass 2", "passes", "texture", "ink wash", "lines", "post", "toon (Eq. 1)", "implementation")
+
+#: The five ink tones of ink painting (墨分五色), as paper fractions (0 = ink,
+#: 1 = paper) for ``ramp_tones="five"``: 焦 scorched 0, 浓 thick 0.18, 重 heavy
+#: 0.38, 淡 light 0.62, 清 clear 0.82 (then paper).
+FIVE_TONES = (0.0, 0.18, 0.38, 0.62, 0.82)
+
+#: The fields that switch the screen-space post pass on (any of them > 0).
+POST_FIELDS = ("paper_grain", "paper_relief", "bleed", "edge_darkening", "dry_brush", "edge_lines", "far_pale")
 
 
 @dataclass(frozen=True)
@@ -141,7 +164,7 @@ class FieldInfo:
         elif k == "ramp":
             s = "an InkRamp or ToonRamp"
         elif k == "levels":
-            s = "an integer >= 2 or a sequence of >= 2 grey levels in [0, 1]"
+            s = "an integer >= 2, a sequence of >= 2 grey levels in [0, 1], or 'five' (焦浓重淡清)"
         else:  # pragma: no cover - every kind is listed above
             s = k
         return s + (" or None" if self.optional else "")
@@ -259,7 +282,8 @@ class InkStyle:
                             "paper §2.1 (GL_LINEAR)", "texture", choices=("linear", "nearest"), optional=True,
                             none_means="the ramps' own: linear for ink ramps, nearest for the toon ramp")
     ramp_tones: tuple | None = _f(None, "levels", "quantise the ink ramps' ink-to-paper transition into grey "
-                                  "levels (an int N or the levels, 0 = ink, 1 = paper)", "inkedu", "texture",
+                                  "levels (an int N, the levels with 0 = ink and 1 = paper, or 'five')",
+                                  "inkedu; 'five' = the five ink tones 焦浓重淡清 (墨分五色)", "texture",
                                   optional=True, none_means="continuous", modes="ink")
     depth_dilution: float = _f(0.0, "float", "normalised depth into the ramps' u axis: far strokes paler "
                                "(far pale, near dark); 0 = off",
@@ -270,6 +294,14 @@ class InkStyle:
     paper: tuple = _f((1.0, 1.0, 1.0), "color", "paper colour (also the background)", "inkedu", "texture")
     ink: tuple = _f((0.0, 0.0, 0.0), "color", "colour of the ramps' black band", "inkedu", "texture",
                     modes="ink")
+    # ---- ink wash: graded ink inside the silhouette (the ramps; no post pass needed)
+    wash: float = _f(0.0, "float", "light-ink wash of form: pass 1's ramp multiplies its paper fraction by "
+                     "1 - wash·(1 - n·v)^wash_falloff (grey toward the rim, paper where the surface faces the eye)",
+                     "inkedu; grey interiors after Park et al. 2009 (grey × pow(n·l, s)) and Bousseau et al. 2006 "
+                     "(greys first, then modulate)", "ink wash", low=0.0, high=1.0, step=0.05, modes="ink")
+    wash_falloff: float = _f(1.0, "float", "exponent of (1 - n·v) in the wash: larger keeps the wash nearer the "
+                             "silhouette", "inkedu", "ink wash", low=0.1, high=8.0, step=0.05, modes="ink",
+                             ui=(0.25, 4.0))
     # ---- lines
     suggestive: bool = _f(False, "bool", "overlay rtsc's suggestive contours (zero crossings of k_r with "
                           "D_w k_r / n·v above threshold) as thin lines",
@@ -281,6 +313,46 @@ class InkStyle:
     outline_px: float = _f(0.0, "float", "width of a back-face hull outline, pixels; 0 = off",
                            "Raskar & Cohen 1999 (inkedu addition)", "lines", low=0.0, high=50.0, step=0.1,
                            modes="ink", ui=(0.0, 8.0))
+    # ---- the screen-space post pass (shaders/post.frag; NumPy reference inkedu.render.post_reference)
+    paper_grain: float = _f(0.0, "float", "paper granulation of the greys: density d = 1 + paper_grain·(1 - 2h), "
+                            "c' = c - c(1 - c)(d - 1), h the paper height (pigment settles in the valleys)",
+                            "Bousseau et al. NPAR 2006 (paper and density modulation); inkedu's sign and scale",
+                            "post", low=0.0, high=1.0, step=0.05)
+    paper_relief: float = _f(0.0, "float", "light on the paper's relief: the colour is multiplied by "
+                             "1 + paper_relief·(2s - 1), s the lit paper tile (visible on blank paper too)",
+                             "MNPR substrate lighting (Montesdeoca et al. 2018); inkedu", "post", low=0.0, high=0.5,
+                             step=0.01, ui=(0.0, 0.2))
+    paper_seed: int = _f(0, "int", "seed of the procedural paper tile (256² px, tileable, fixed to the screen)",
+                         "inkedu (fibres + floc + grain, FFT-filtered, inkedu.render.program.paper_tile)", "post",
+                         low=0, high=2**31 - 1, step=1, ui=(0, 100))
+    bleed: float = _f(0.0, "float", "ink bleeds into lighter paper around it: c' = c - bleed·max(0, c - blur(c)), "
+                      "the blur taking no ink from behind a nearer surface",
+                      "Park et al. 2009 (diffusion I·blur(I)^α); MNPR depth-aware bleeding; inkedu's one-sided form",
+                      "post", low=0.0, high=1.0, step=0.05)
+    bleed_px: float = _f(3.0, "float", "reach of the bleed, pixels (the outer ring of the 13-tap blur)",
+                         "inkedu", "post", low=1.0, high=16.0, step=0.5, ui=(1.0, 8.0))
+    edge_darkening: float = _f(0.0, "float", "pigment gathers at the edges of a wash: d = 1 + E·|∇c|, "
+                               "c' = c - c(1 - c)(d - 1)", "Bousseau et al. NPAR 2006 (edge darkening); MNPR",
+                               "post", low=0.0, high=8.0, step=0.1, ui=(0.0, 4.0))
+    dry_brush: float = _f(0.0, "float", "dry brush (飞白): where the paper's fibres stand above dry_threshold the "
+                          "brush skips: c' = c + dry_brush·s·k·(1 - c), k = clamp(1 - 2c) (strokes, not washes)",
+                          "MNPR dry brush (paper height against a threshold); inkedu", "post", low=0.0, high=1.0,
+                          step=0.05)
+    dry_threshold: float = _f(0.55, "float", "fibre height above which the dry brush skips (s = smoothstep over "
+                              "[t, t + 0.2])", "inkedu", "post", low=0.0, high=1.0, step=0.05)
+    edge_lines: float = _f(0.0, "float", "opacity of crease and depth-discontinuity lines found in the normal and "
+                           "depth buffers (rims of CAD parts, folds); 0 = off",
+                           "Saito & Takahashi 1990 (G-buffer edges); Decaudin 1996; inkedu", "post", low=0.0,
+                           high=1.0, step=0.05)
+    crease_deg: float = _f(40.0, "float", "normal turn across 2 px at which a crease line is full (it fades in "
+                           "from half of that)", "inkedu", "post", low=1.0, high=180.0, step=1.0, ui=(5.0, 120.0))
+    depth_step: float = _f(0.02, "float", "second difference of depth (in bounding diameters) at which a "
+                           "depth-discontinuity line is full (fades in from half)", "inkedu", "post", low=1e-4,
+                           high=1.0, step=0.005, ui=(0.002, 0.2))
+    far_pale: float = _f(0.0, "float", "far pale, near dark (远淡近浓): ink density times 1 - far_pale·z, z the "
+                         "depth across the bounding sphere (0 front, 1 back)",
+                         "MNPR atmospheric fade; Park et al. 2009 fog; inkedu", "post", low=0.0, high=1.0,
+                         step=0.05)
     # ---- toon (Eq. 1)
     tones: int = _f(3, "int", "levels of the toon ramp", "paper §1, Fig. 1 (3 tones)", "toon (Eq. 1)",
                     low=2, high=256, step=1, modes="toon", ui=(2, 16))
@@ -434,19 +506,31 @@ class InkStyle:
         ``filter``, when set, overrides the ramps' own filter.
         """
         m = _modes.get(mode)
+        # with the post pass the ramps hold ink density (white paper, black ink); it paints the colours
+        paper, ink = ((1.0, 1.0, 1.0), (0.0, 0.0, 0.0)) if self.has_post else (self.paper, self.ink)
         if m.ramps == "toon":
             if self.ramp1 is not None:
                 return _with_filter(self.ramp1, self.filter), None
-            return _cached_ramp(("toon", self.tones, self.filter or "nearest", self.paper)), None
+            return _cached_ramp(("toon", self.tones, self.filter or "nearest", paper)), None
         r1 = self.ramp1 if self.ramp1 is not None else _cached_ramp(
-            ("ink", self.stroke_width, self.softness, self.ramp_tones, self.paper, self.ink, self.pale, "linear"))
+            ("ink", self.stroke_width, self.softness, self.ramp_tones, paper, ink, self.pale, "linear",
+             self.wash, self.wash_falloff))
         r1 = _with_filter(r1, self.filter)
         if m.ramps == "contour":
             return r1, None
         r2 = self.ramp2 if self.ramp2 is not None else _cached_ramp(
-            ("ink", self.feature_width, self.feature_softness, self.ramp_tones, self.paper, self.ink,
-             self.pale, "linear"))
+            ("ink", self.feature_width, self.feature_softness, self.ramp_tones, paper, ink,
+             self.pale, "linear", 0.0, 1.0))
         return r1, _with_filter(r2, self.filter)
+
+    @property
+    def has_post(self) -> bool:
+        """Whether this style draws the screen-space post pass (any of :data:`POST_FIELDS` above 0).
+
+        Without it a frame is the ink draw alone, straight into the output
+        framebuffer (``line`` and ``paper`` pay nothing for the post pass).
+        """
+        return any(getattr(self, n) > 0 for n in POST_FIELDS)
 
     # ------------------------------------------------------------------ showing
     def changes(self, base: InkStyle | str | None = None) -> dict:
@@ -561,7 +645,8 @@ class InkStyle:
             if low in ("0", "false", "no", "off"):
                 return False
             raise ParameterError(f"{name} must be true or false, got {text!r}")
-        if info.kind in ("choice",) or (info.kind == "gain" and low == "auto"):
+        if info.kind in ("choice",) or (info.kind == "gain" and low == "auto") or (
+                info.kind == "levels" and low == "five"):
             return low
         if info.kind == "ramp":
             raise ParameterError(f"{name} is a texture; on the command line use --ramp-image FILE")
@@ -674,6 +759,8 @@ def _validate(info: FieldInfo, value):
             return value
         raise ParameterError(f"{name} must be an InkRamp or ToonRamp, got {type(value).__name__}")
     if k == "levels":
+        if isinstance(value, str) and value == "five":
+            return FIVE_TONES
         return InkRamp.check_tones(value, name)
     raise AssertionError(k)  # pragma: no cover
 
@@ -724,9 +811,9 @@ def _cached_ramp(key):
             _, levels, filt, paper = key
             r = ToonRamp(levels, filter=filt, paper=paper)
         else:
-            _, sw, soft, tones, paper, ink, pale, filt = key
+            _, sw, soft, tones, paper, ink, pale, filt, wash, falloff = key
             r = InkRamp(stroke_width=sw, softness=soft, tones=tones, paper=paper, ink=ink, pale=pale,
-                        filter=filt)
+                        filter=filt, wash=wash, wash_falloff=falloff)
         _RAMPS[key] = r
         while len(_RAMPS) > 64:
             _RAMPS.popitem(last=False)
@@ -751,7 +838,7 @@ _INFO: dict[str, FieldInfo] = {
     for f in dataclasses.fields(InkStyle)
 }
 # the fields that shape each parametric ramp (refused while that pass has a custom ramp)
-_SHAPES_RAMP1 = ("stroke_width", "softness")
+_SHAPES_RAMP1 = ("stroke_width", "softness", "wash", "wash_falloff")
 _SHAPES_RAMP2 = ("feature_width", "feature_softness")
 
 _LINE = InkStyle()
@@ -761,13 +848,22 @@ _PAPER = InkStyle(
     offset=round(_LINE.a_g * _LINE.a_m + _LINE.a_l * _LINE.a_m, 12),  # a_g·a_m + a_l·a_m
     dead_zone=0.0, fade=0.0, smooth=0, min_stroke_px=0.0, combine="multiply",
 )
+_WASH = _LINE.replace(
+    ramp_tones="five", wash=0.55, wash_falloff=0.7, softness=0.2, feature_width=0.05, feature_softness=0.9,
+    paper=(0.96, 0.94, 0.89), ink=(0.07, 0.065, 0.06),
+    paper_grain=0.35, paper_relief=0.06, bleed=0.8, bleed_px=4.0, edge_darkening=1.0, dry_brush=0.4,
+    dry_threshold=0.55, edge_lines=0.9, crease_deg=40.0, depth_step=0.02, far_pale=0.45)
+_XIEYI = _WASH.replace(
+    ramp_tones=None, stroke_width=0.3, softness=0.18, wash=0.45, wash_falloff=1.6, feature_width=0.12,
+    feature_softness=0.6, bleed=1.0, bleed_px=5.0, edge_darkening=2.0, dry_brush=0.85, dry_threshold=0.5,
+    edge_lines=1.0, far_pale=0.3, paper=(0.95, 0.92, 0.85))
 _PRESETS: dict[str, tuple[InkStyle, str]] = {
     "paper": (_PAPER, "the paper's method literally: Fig. 4 ramp on both passes, t = offset + gain·value "
                       "with Eq. (1)'s coefficients, passes multiplied, no inkedu additions"),
     "line": (_LINE, "inkedu's pen-and-ink defaults: automatic gain, dead zone and fade, smoothing, "
                     "a minimum stroke width"),
-    "wash": (_LINE.replace(ramp_tones=(0.0, 0.25, 0.5, 0.75, 1.0), feature_softness=0.8, pale=0.8,
-                           depth_dilution=0.6, paper=(0.96, 0.94, 0.89)),
-             "ink wash (水墨): graded ink, wash, paper, far pale near dark"),
+    "wash": (_WASH, "ink wash (水墨): five-tone graded ink, a light wash of form, rice paper, bleed, dry brush, "
+                    "crease and depth lines, far pale near dark"),
+    "xieyi": (_XIEYI, "bold free-hand brush (写意): thick wet strokes, strong bleed and dry brush, little wash"),
 }
 _BUILTIN = frozenset(_PRESETS)

@@ -24,8 +24,8 @@ def test_every_field_is_documented_with_origin_group_and_range():
     for f in FIELDS:
         assert f.kind in kinds, f.name
         assert f.doc and len(f.doc) > 15 and "\n" not in f.doc, f.name
-        assert f.origin and ("paper" in f.origin or "inkedu" in f.origin or "rtsc" in f.origin
-                             or "DeCarlo" in f.origin or "Raskar" in f.origin), f.name
+        sources = ("paper", "inkedu", "rtsc", "DeCarlo", "Raskar", "Bousseau", "MNPR", "Park", "Saito")
+        assert f.origin and any(src in f.origin for src in sources), f.name
         assert f.group in GROUPS, f.name
         if f.kind in ("float", "int", "gain"):
             assert f.low is not None and f.high is not None and f.low < f.high, f.name

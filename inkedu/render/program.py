@@ -45,9 +45,9 @@ import numpy as np
 from .. import modes as _modes
 from ..camera import Camera, bounding_sphere
 
-__all__ = ["OFFCENTRE", "ModelSpace", "MeshAttributes", "FrameState", "model_space",
-           "mesh_attributes", "frame_state", "cache_friendly_order", "projection_matrix",
-           "ATTRIBUTE_LOCATIONS", "TEXTURE_UNITS"]
+__all__ = ["OFFCENTRE", "ModelSpace", "MeshAttributes", "FrameState", "PostState", "model_space",
+           "mesh_attributes", "frame_state", "post_state", "object_bounds", "paper_tile", "cache_friendly_order",
+           "projection_matrix", "ATTRIBUTE_LOCATIONS", "TEXTURE_UNITS", "POST_TEXTURE_UNITS", "PAPER_TILE"]
 
 #: A mesh whose centre is farther than this many bounding radii from the
 #: origin is shifted to the origin in model space (float32 positions would
@@ -60,6 +60,12 @@ ATTRIBUTE_LOCATIONS = {"position": 0, "normal": 1, "tangent": 2, "texcoord_0": 3
 
 #: Sampler uniform → texture unit.
 TEXTURE_UNITS = {"ramp1": 6, "ramp2": 7}
+
+#: Sampler uniform → texture unit of the post pass (``shaders/post.frag``).
+POST_TEXTURE_UNITS = {"ink_buf": 8, "paper_tex": 9, "depth_buf": 10}
+
+#: Side of the procedural paper tile, pixels (the tile repeats across the screen).
+PAPER_TILE = 256
 
 
 # ---------------------------------------------------------------------------- model space
@@ -361,9 +367,10 @@ def frame_state(attrs: MeshAttributes, mode: str, style, camera: Camera, gain: f
         passes = {"both": 3, "pass1": 1, "pass2": 2}[style.passes]
     else:
         passes = 1
+    post = style.has_post
     defines = {m.define: 1, "PASSES": passes, "PERVIEW_CPU": int(style.per_view == "cpu"),
                "SUGGESTIVE": int(bool(style.suggestive)),
-               "COMBINE_DARKEN": int(style.combine == "darken")}
+               "COMBINE_DARKEN": int(style.combine == "darken"), "POST": int(post)}
     cam_m = sp.camera(camera)
     d_c = float(np.linalg.norm(camera.position - attrs.center))
     if m.needs_curvature:
@@ -374,6 +381,8 @@ def frame_state(attrs: MeshAttributes, mode: str, style, camera: Camera, gain: f
         vscale = 1.0
     fs = attrs.feature_size
     ink = r1.ink_rgb if style.line_color is None else np.asarray(style.line_color)
+    if post:  # the ink draw writes ink density (grey); the post pass paints the colours
+        ink = np.full(3, float(np.mean(ink)))
     uniforms = {
         "value_scale": float(vscale),
         "gain": float(gain),
@@ -392,5 +401,219 @@ def frame_state(attrs: MeshAttributes, mode: str, style, camera: Camera, gain: f
         "line_width": float(style.line_width),
         "min_stroke_px": float(style.min_stroke_px),
     }
+    if post:
+        uniforms["post_depth"] = _post_depth(attrs, cam_m)
     return FrameState(defines=defines, uniforms=uniforms, camera=cam_m, ramps=(r1, r2),
                       paper=np.asarray(r1.paper_rgb, dtype=np.float64))
+
+
+# ---------------------------------------------------------------------------- the post pass
+def _post_depth(attrs: MeshAttributes, cam_m: Camera) -> np.ndarray:
+    """``(z0, 1 / (z1 - z0))``: view depth (model units) of the front and back of the bounding
+    sphere, so ``z = (depth - z0) / (z1 - z0)`` runs 0 → 1 across it (what the ink draw stores)."""
+    sp = attrs.space
+    fwd = -np.asarray(cam_m.pose, dtype=np.float64)[:3, 2]
+    zc = float(np.dot(sp.point(attrs.center) - np.asarray(cam_m.position, dtype=np.float64), fwd))
+    r = sp.length(attrs.radius)
+    z0 = max(zc - r, 0.0)
+    z1 = max(zc + r, z0 + 1e-6)
+    return np.array([z0, 1.0 / (z1 - z0)])
+
+
+@dataclass(frozen=True, eq=False)
+class PostState:
+    """One frame's inputs of the screen-space post pass (``shaders/post.vert``, ``post.frag``).
+
+    The ink draw, when its style has a post pass (:attr:`inkedu.InkStyle.has_post`), renders
+    into one RGBA8 image instead of the output, ``ink_buf``, packing four things in its
+    four bytes (so each tap of the post pass is one read):
+
+    * r: the ink grey ``c8 = round(255 c)`` (paper fraction: 255 paper, 0 ink);
+    * the view depth across the bounding sphere, ``z12 = round(4094 z)`` (4095: the
+      background, cleared to white): g = ``z12 >> 4``, the high nibble of b = ``z12 & 15``;
+    * the view-space unit normal, octahedral (Cigolle et al. 2014), 6 bits a coordinate
+      ``(ox, oy)``: the low nibble of b = ``ox >> 2``, a = ``(ox & 3) << 6 | oy``.
+
+    The post pass reads it (and the paper tile) with ``texelFetch`` only, so
+    :func:`inkedu.render.post_reference.apply` reproduces it exactly in NumPy.
+
+    Attributes
+    ----------
+    defines : dict[str, int]
+        ``POST_BLEED``, ``POST_LINES`` (the bleed / line code is compiled in only when
+        used) and ``POST_DEPTH_OUT`` (copy the depth buffer, for ``return_depth``).
+    uniforms : dict[str, float | int | ndarray]
+        Every uniform of ``post.frag`` but the samplers (:data:`POST_TEXTURE_UNITS`).
+    seed : int
+        Seed of the paper tile (:func:`paper_tile`).
+    """
+
+    defines: dict
+    uniforms: dict
+    seed: int
+
+
+def object_bounds(attrs: MeshAttributes, frame: FrameState, width: int, height: int):
+    """The mesh's screen rectangle ``(x0, y0, x1, y1)`` in window pixels (origin bottom left), or None.
+
+    The bounding rectangle of the projected corners of 64 boxes, each around a
+    run of vertices in upload (Morton) order: every pixel the ink draw covers
+    lies inside, and the runs are compact, so it is nearly the object's own
+    rectangle.  None when a corner is behind the camera (then the whole
+    screen counts).
+    """
+    box = attrs._aux.get("boxes")
+    if box is None:
+        p = attrs.positions[attrs.perm]
+        runs = np.array_split(np.arange(len(p)), min(64, len(p)))
+        lo = np.array([p[r].min(axis=0) for r in runs])
+        hi = np.array([p[r].max(axis=0) for r in runs])
+        sel = np.array([[0, 0, 0], [0, 0, 1], [0, 1, 0], [0, 1, 1], [1, 0, 0], [1, 0, 1], [1, 1, 0], [1, 1, 1]])
+        box = np.where(sel[None, :, :] == 0, lo[:, None, :], hi[:, None, :]).reshape(-1, 3)
+        attrs._aux["boxes"] = box
+    mats = frame.matrices(width, height)
+    pts = np.column_stack([attrs.space.point(box), np.ones(len(box))])
+    clip = pts @ (mats["P"] @ mats["V"]).T
+    if np.any(clip[:, 3] <= 1e-9 * max(1.0, float(np.abs(clip[:, 3]).max()))):
+        return None
+    ndc = clip[:, :2] / clip[:, 3:4]
+    px = (ndc * 0.5 + 0.5) * np.array([width, height])
+    return (float(px[:, 0].min()), float(px[:, 1].min()), float(px[:, 0].max()), float(px[:, 1].max()))
+
+
+def post_state(style, *, depth_out: bool = False, bounds=None) -> PostState:
+    """The defines and uniforms of the post pass for ``style``.
+
+    Parameters
+    ----------
+    style : inkedu.InkStyle
+    depth_out : bool
+        The post pass also writes the ink draw's depth into the output
+        framebuffer (``gl_FragDepth``; for depth readback from a multisampled
+        output, where a blit cannot put it).
+    bounds : (x0, y0, x1, y1), optional
+        The object's screen rectangle (:func:`object_bounds`). The post pass
+        draws plain paper outside it, grown by the reach of every tap and of
+        the outline, without reading the ink (it is blank paper there, so the
+        picture is the same; only the cost drops). None: everywhere.
+
+    Returns
+    -------
+    PostState
+    """
+    bleed_r = max(1, int(math.floor(style.bleed_px + 0.5)))
+    bleed_d = max(1, int(math.floor(style.bleed_px / math.sqrt(2.0) + 0.5)))
+    if bounds is None:
+        rect = np.array([-1e9, -1e9, 1e9, 1e9])
+    else:
+        reach = max(bleed_r, bleed_d) + 2 + math.ceil(style.outline_px) + 2
+        x0, y0, x1, y1 = bounds
+        rect = np.array([math.floor(x0) - reach, math.floor(y0) - reach, math.ceil(x1) + reach,
+                         math.ceil(y1) + reach], dtype=np.float64)
+    half = math.radians(style.crease_deg) / 2.0
+    defines = {"POST_BLEED": int(style.bleed > 0), "POST_LINES": int(style.edge_lines > 0),
+               "POST_DEPTH_OUT": int(bool(depth_out))}
+    uniforms = {
+        "ink_rgb": np.asarray(style.ink, dtype=np.float64),
+        "paper_rgb": np.asarray(style.paper, dtype=np.float64),
+        "grain": float(style.paper_grain),
+        "relief": float(style.paper_relief),
+        "bleed": float(style.bleed),
+        "bleed_r": bleed_r,
+        "bleed_d": bleed_d,
+        "edge_dark": float(style.edge_darkening),
+        "dry": float(style.dry_brush),
+        "dry_th": float(style.dry_threshold),
+        "lines": float(style.edge_lines),
+        "crease_k": float(1.0 / (2.0 * math.sin(half))),
+        "depth_k": float(1.0 / style.depth_step),
+        "far_pale": float(style.far_pale),
+        "rect": rect,
+    }
+    return PostState(defines=defines, uniforms=uniforms, seed=int(style.paper_seed))
+
+
+def _periodic_blur(a: np.ndarray, sigma: float) -> np.ndarray:
+    """Gaussian blur on the torus (FFT), so the result tiles."""
+    n = a.shape[0]
+    f = np.fft.fftfreq(n)
+    g = np.exp(-2.0 * (np.pi * sigma) ** 2 * (f[:, None] ** 2 + f[None, :] ** 2))
+    return np.fft.ifft2(np.fft.fft2(a) * g).real
+
+
+def _standard(a: np.ndarray) -> np.ndarray:
+    sd = float(a.std())
+    return (a - a.mean()) / (sd if sd > 0 else 1.0)
+
+
+_TILES: dict = {}
+
+
+def paper_tile(seed: int = 0, size: int = PAPER_TILE) -> np.ndarray:
+    """The procedural rice-paper tile of the post pass: tileable, seeded, deterministic.
+
+    Three channels, each 0..255:
+
+    * r — height ``h``: cloudy floc (blur 9 px) + fine grain (0.7 px) + fibres;
+      granulation darkens greys in its valleys;
+    * g — fibres: 300 thin, gently curving random walks 5–45 px long (wrapped
+      around the tile) over a little grain and floc; the dry brush skips where
+      it is high;
+    * b — the paper's brightness in light from the upper left (0.5 = mean):
+      floc, bright fibres and a faint relief, seen on blank paper too.
+
+    Every field is made on the torus (FFT blur, wrapped fibres), so the tile
+    repeats without seams.  The post pass reads it at ``(x mod size, y mod size)``
+    of the pixel: the paper is fixed to the screen.
+
+    Parameters
+    ----------
+    seed : int
+    size : int
+        Tile side, pixels (8..2048).
+
+    Returns
+    -------
+    (size, size, 3) uint8
+        Row 0 is the bottom row of the screen (OpenGL's ``y = 0``); read-only.
+    """
+    seed, size = int(seed), int(size)
+    if not 8 <= size <= 2048:
+        raise ValueError(f"paper tile size must be in 8..2048, got {size}")
+    key = (seed, size)
+    tile = _TILES.get(key)
+    if tile is not None:
+        return tile
+    rng = np.random.default_rng([seed, 0x1A3C])
+    n = size
+    floc = _standard(_periodic_blur(rng.standard_normal((n, n)), 9.0 * n / 256))
+    grain = _standard(_periodic_blur(rng.standard_normal((n, n)), 0.7))
+    grain2 = _standard(_periodic_blur(rng.standard_normal((n, n)), 1.2))
+    # fibres: thin, gently curving random walks on the torus
+    k = int(round(300 * (n / 256) ** 2))
+    fib = np.zeros((n, n))
+    x0, y0 = rng.random(k) * n, rng.random(k) * n
+    ang0 = rng.random(k) * 2.0 * np.pi
+    steps = np.clip(rng.lognormal(np.log(28.0), 0.5, k), 10.0, 90.0).astype(np.int64)  # half-pixel steps
+    weight = 0.4 + 0.6 * rng.random(k)
+    bend = rng.normal(0.0, 0.012, k)
+    for i in range(k):
+        a = ang0[i] + np.cumsum(bend[i] + rng.normal(0.0, 0.02, steps[i]))
+        x = np.floor(x0[i] + 0.5 * np.cumsum(np.cos(a))).astype(np.int64) % n
+        y = np.floor(y0[i] + 0.5 * np.cumsum(np.sin(a))).astype(np.int64) % n
+        np.add.at(fib, (y, x), weight[i])
+    fib = _periodic_blur(fib, 0.55)
+    fib = np.clip(fib / max(float(np.quantile(fib, 0.997)), 1e-9), 0.0, 1.0)
+    h = np.clip(0.5 + 0.11 * floc + 0.07 * grain + 0.2 * (fib - fib.mean()), 0.0, 1.0)
+    f = np.clip(0.36 + 0.13 * grain2 + 0.10 * floc + 0.45 * fib, 0.0, 1.0)
+    # the paper in light from the upper left: cloudy floc, brighter fibres, a faint relief
+    dx = 0.5 * (np.roll(h, -1, axis=1) - np.roll(h, 1, axis=1))
+    dy = 0.5 * (np.roll(h, -1, axis=0) - np.roll(h, 1, axis=0))
+    lit = _standard(0.6 * dx - 0.8 * dy)
+    b = np.clip(0.5 + 0.05 * floc + 0.05 * grain + 0.03 * lit + 0.16 * fib, 0.0, 1.0)
+    tile = np.round(np.stack([h, f, b], axis=-1) * 255.0).astype(np.uint8)
+    tile.setflags(write=False)
+    if len(_TILES) > 8:
+        _TILES.clear()
+    _TILES[key] = tile
+    return tile

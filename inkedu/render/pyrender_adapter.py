@@ -671,3 +671,240 @@ def _read_main_framebuffer(self, scene, flags):
         lin[bg] = 0.0
         depth = lin.astype(np.float32)
     return color, depth
+
+
+# ---------------------------------------------------------------------- the post pass (ink wash)
+# A separate block: the offscreen target the ink draw renders into when a style has a
+# post pass, and the frame that draws it (ink draw -> target, then the post pass's
+# full-screen triangle -> pyrender's main framebuffer, then pyrender's readback).
+
+def _texture_2d(GL, internal, fmt, typ, width, height) -> int:
+    tex = int(GL.glGenTextures(1))
+    GL.glBindTexture(GL.GL_TEXTURE_2D, tex)
+    GL.glTexImage2D(GL.GL_TEXTURE_2D, 0, internal, width, height, 0, fmt, typ, None)
+    for pname, val in ((GL.GL_TEXTURE_MIN_FILTER, GL.GL_NEAREST), (GL.GL_TEXTURE_MAG_FILTER, GL.GL_NEAREST),
+                       (GL.GL_TEXTURE_WRAP_S, GL.GL_CLAMP_TO_EDGE), (GL.GL_TEXTURE_WRAP_T, GL.GL_CLAMP_TO_EDGE),
+                       (GL.GL_TEXTURE_BASE_LEVEL, 0), (GL.GL_TEXTURE_MAX_LEVEL, 0)):
+        GL.glTexParameteri(GL.GL_TEXTURE_2D, pname, val)
+    GL.glBindTexture(GL.GL_TEXTURE_2D, 0)
+    return tex
+
+
+class PostTarget:
+    """The ink draw's offscreen framebuffer when a post pass follows, and a cached paper image.
+
+    ``ink`` (RGBA8: the packed ink buffer of ``ink.frag``) and ``depth``
+    (DEPTH_COMPONENT24) textures of the viewport's size, ``GL_NEAREST``,
+    clamped; and ``paper`` (RGBA8), the post pass's output on blank paper, kept
+    while the paper's colour, light and seed stay the same (the post pass then
+    only draws around the object).  The ink draw is single-sampled even on an
+    antialiased renderer (the post pass's filters soften the edges; a
+    multisampled buffer would average packed bytes).  Create and use it with
+    the context current; :meth:`delete` frees it.
+    """
+
+    def __init__(self):
+        self.fbo = None
+        self.paper_fbo = None
+        self.vao = None
+        self.paper_key = None
+        self.textures: dict[str, int] = {}
+        self.dims = (None, None)
+
+    def ensure(self, width: int, height: int):
+        """Make (or remake, on a size change) the framebuffers."""
+        if self.fbo is not None and self.dims == (width, height):
+            return
+        self.delete()
+        GL = _gl()
+        with gl_errors_as_backend_error("creating the post pass's framebuffer"):
+            self.textures = {
+                "ink": _texture_2d(GL, GL.GL_RGBA8, GL.GL_RGBA, GL.GL_UNSIGNED_BYTE, width, height),
+                "depth": _texture_2d(GL, GL.GL_DEPTH_COMPONENT24, GL.GL_DEPTH_COMPONENT, GL.GL_UNSIGNED_INT,
+                                     width, height),
+                "paper": _texture_2d(GL, GL.GL_RGBA8, GL.GL_RGBA, GL.GL_UNSIGNED_BYTE, width, height),
+            }
+            self.fbo = int(GL.glGenFramebuffers(1))
+            GL.glBindFramebuffer(GL.GL_DRAW_FRAMEBUFFER, self.fbo)
+            GL.glFramebufferTexture2D(GL.GL_DRAW_FRAMEBUFFER, GL.GL_COLOR_ATTACHMENT0, GL.GL_TEXTURE_2D,
+                                      self.textures["ink"], 0)
+            GL.glFramebufferTexture2D(GL.GL_DRAW_FRAMEBUFFER, GL.GL_DEPTH_ATTACHMENT, GL.GL_TEXTURE_2D,
+                                      self.textures["depth"], 0)
+            ok = GL.glCheckFramebufferStatus(GL.GL_DRAW_FRAMEBUFFER) == GL.GL_FRAMEBUFFER_COMPLETE
+            self.paper_fbo = int(GL.glGenFramebuffers(1))
+            GL.glBindFramebuffer(GL.GL_DRAW_FRAMEBUFFER, self.paper_fbo)
+            GL.glFramebufferTexture2D(GL.GL_DRAW_FRAMEBUFFER, GL.GL_COLOR_ATTACHMENT0, GL.GL_TEXTURE_2D,
+                                      self.textures["paper"], 0)
+            ok = ok and GL.glCheckFramebufferStatus(GL.GL_DRAW_FRAMEBUFFER) == GL.GL_FRAMEBUFFER_COMPLETE
+            GL.glBindFramebuffer(GL.GL_DRAW_FRAMEBUFFER, 0)
+            self.vao = int(GL.glGenVertexArrays(1))
+        self.dims = (width, height)
+        self.paper_key = None
+        if not ok:
+            self.delete()
+            raise BackendError("the post pass's framebuffer is incomplete")
+
+    def delete(self):
+        """Free the framebuffers and textures (the context must be current)."""
+        GL = _gl()
+        try:
+            fbos = [f for f in (self.fbo, self.paper_fbo) if f is not None]
+            if fbos:
+                GL.glDeleteFramebuffers(len(fbos), fbos)
+            if self.textures:
+                GL.glDeleteTextures(list(self.textures.values()))
+            if self.vao is not None:
+                GL.glDeleteVertexArrays(1, [self.vao])
+        finally:
+            self.fbo, self.paper_fbo, self.vao, self.paper_key = None, None, None, None
+            self.textures, self.dims = {}, (None, None)
+
+    def read(self) -> dict:
+        """The last frame's ink buffer and depth, top row first (for the NumPy reference and tests).
+
+        Returns
+        -------
+        dict
+            ``ink``: (h, w, 4) uint8; ``depth``: (h, w) float32 window depth.
+        """
+        if self.fbo is None:
+            raise BackendError("no post pass has been drawn yet")
+        GL = _gl()
+        w, h = self.dims
+        with gl_errors_as_backend_error("reading the post pass's inputs"):
+            GL.glBindFramebuffer(GL.GL_READ_FRAMEBUFFER, self.fbo)
+            GL.glPixelStorei(GL.GL_PACK_ALIGNMENT, 1)
+            buf = np.empty((h, w, 4), dtype=np.uint8)
+            GL.glReadPixels(0, 0, w, h, GL.GL_RGBA, GL.GL_UNSIGNED_BYTE, buf)
+            d = np.empty((h, w), dtype=np.float32)
+            GL.glReadPixels(0, 0, w, h, GL.GL_DEPTH_COMPONENT, GL.GL_FLOAT, d)
+            GL.glBindFramebuffer(GL.GL_READ_FRAMEBUFFER, 0)
+        return {"ink": np.ascontiguousarray(buf[::-1]), "depth": np.ascontiguousarray(d[::-1])}
+
+
+def render_with_post(session: GLSession, target: PostTarget, scene, flags: int, program, post_program,
+                     post_uniforms: dict, units: dict, paper_texture: int, paper_key=None, depth: bool = False,
+                     post_draw=None):
+    """One frame with a post pass: the ink draw into ``target``, then the post pass into the output.
+
+    pyrender's forward pass draws into whatever ``Renderer._main_fb_ms`` names;
+    it names ``target``'s framebuffer for the ink draw.  Before pyrender's
+    readback, ``post_draw`` (the outline pass) still draws into the target, then
+    the post program draws into pyrender's own framebuffer with ``target``'s
+    textures bound, and the readback proceeds as usual (so antialiasing, depth
+    and colour readback are pyrender's).
+
+    When ``paper_key`` is given (a hashable naming the paper's look) and the
+    output is single-sampled, the frame starts from a cached
+    image of blank paper (drawn by the same program with an empty ``rect``,
+    remade when the key changes) and the post program runs only inside its
+    ``rect`` uniform (scissor); elsewhere it would draw that same paper.  Depth
+    (``depth=True``) is blitted from ``target`` when the output is
+    single-sampled (exact); into a multisampled output the post program writes
+    it (``POST_DEPTH_OUT``: within one 24-bit step, float32 cannot hold every
+    24-bit depth near 1).
+
+    Parameters
+    ----------
+    session : GLSession
+    target : PostTarget
+    scene, flags, program, depth
+        As for :meth:`GLSession.render`.
+    post_program : InkShaderProgram
+        ``post.vert`` / ``post.frag``.
+    post_uniforms : dict
+        Uniform name → value (:attr:`inkedu.render.program.PostState.uniforms`).
+    units : dict
+        Sampler name (``ink_buf``, ``paper_tex``, ``depth_buf``) → texture unit.
+    paper_texture : int
+        The paper tile's texture.
+    paper_key : hashable, optional
+    post_draw : callable, optional
+        Extra draws into the target after the ink draw.
+
+    Returns
+    -------
+    color, depth
+        As :meth:`GLSession.render`.
+    """
+    GL = _gl()
+    session.make_current()
+    r = session.renderer
+    w, h = session.width, session.height
+    r.viewport_width, r.viewport_height = w, h
+    with gl_errors_as_backend_error("setting up the post pass"):
+        r._configure_main_framebuffer()
+        target.ensure(w, h)
+    main_ms = r._main_fb_ms
+    bound = {"ink_buf": target.textures["ink"], "depth_buf": target.textures["depth"],
+             "paper_tex": int(paper_texture)}
+    rect = post_uniforms.get("rect")
+    single = main_ms == r._main_fb  # pyrender's output is single-sampled (no antialiasing)
+    partial = paper_key is not None and rect is not None and single
+
+    def draw(uniforms):
+        post_program.bind()
+        for name, unit in units.items():
+            post_program.set_uniform(name, int(unit))
+            GL.glActiveTexture(GL.GL_TEXTURE0 + int(unit))
+            GL.glBindTexture(GL.GL_TEXTURE_2D, bound[name])
+        for name, value in uniforms.items():
+            post_program.set_uniform(name, value)
+        GL.glBindVertexArray(target.vao)
+        GL.glDrawArrays(GL.GL_TRIANGLES, 0, 3)
+        GL.glBindVertexArray(0)
+        for unit in units.values():
+            GL.glActiveTexture(GL.GL_TEXTURE0 + int(unit))
+            GL.glBindTexture(GL.GL_TEXTURE_2D, 0)
+        GL.glActiveTexture(GL.GL_TEXTURE0)
+        post_program.unbind()
+
+    def post():
+        if post_draw is not None:
+            post_draw()
+        r._main_fb_ms = main_ms
+        GL.glViewport(0, 0, w, h)
+        GL.glDisable(GL.GL_BLEND)
+        GL.glDisable(GL.GL_CULL_FACE)
+        if depth and single:  # the ink draw's depth, bit for bit
+            GL.glBindFramebuffer(GL.GL_READ_FRAMEBUFFER, target.fbo)
+            GL.glBindFramebuffer(GL.GL_DRAW_FRAMEBUFFER, main_ms)
+            GL.glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL.GL_DEPTH_BUFFER_BIT, GL.GL_NEAREST)
+            GL.glBindFramebuffer(GL.GL_READ_FRAMEBUFFER, 0)
+        if depth and not single:  # into a multisampled buffer only the shader can write (POST_DEPTH_OUT)
+            GL.glEnable(GL.GL_DEPTH_TEST)
+            GL.glDepthFunc(GL.GL_ALWAYS)
+            GL.glDepthMask(GL.GL_TRUE)
+        else:
+            GL.glDisable(GL.GL_DEPTH_TEST)
+        if not partial:
+            GL.glBindFramebuffer(GL.GL_DRAW_FRAMEBUFFER, main_ms)
+            draw(post_uniforms)
+        else:
+            if target.paper_key != paper_key:
+                GL.glBindFramebuffer(GL.GL_DRAW_FRAMEBUFFER, target.paper_fbo)
+                draw(dict(post_uniforms, rect=np.array([1e9, 1e9, -1e9, -1e9])))
+                target.paper_key = paper_key
+            GL.glBindFramebuffer(GL.GL_READ_FRAMEBUFFER, target.paper_fbo)
+            GL.glBindFramebuffer(GL.GL_DRAW_FRAMEBUFFER, main_ms)
+            GL.glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL.GL_COLOR_BUFFER_BIT, GL.GL_NEAREST)
+            GL.glBindFramebuffer(GL.GL_READ_FRAMEBUFFER, 0)
+            # the pixels whose centres lie in rect (x + 0.5 in [x0, x1], likewise y)
+            x0, y0, x1, y1 = (float(v) for v in rect)
+            sx0, sy0 = max(0, int(np.ceil(x0 - 0.5))), max(0, int(np.ceil(y0 - 0.5)))
+            sx1, sy1 = min(w, int(np.floor(x1 - 0.5)) + 1), min(h, int(np.floor(y1 - 0.5)) + 1)
+            if sx1 > sx0 and sy1 > sy0:
+                GL.glEnable(GL.GL_SCISSOR_TEST)
+                GL.glScissor(sx0, sy0, sx1 - sx0, sy1 - sy0)
+                try:
+                    draw(post_uniforms)
+                finally:
+                    GL.glDisable(GL.GL_SCISSOR_TEST)
+        GL.glDepthFunc(GL.GL_LESS)
+        GL.glEnable(GL.GL_DEPTH_TEST)
+
+    r._main_fb_ms = target.fbo
+    try:
+        return session.render(scene, flags, program=program, depth=depth, post_draw=post)
+    finally:
+        r._main_fb_ms = main_ms

@@ -20,6 +20,15 @@ else.  The modes are :data:`inkedu.modes.REGISTRY`.  The vertex attributes and
 the per-frame uniforms come from :mod:`.program` (GL-free, shared with the
 browser viewer).
 
+A style with a post pass (:attr:`inkedu.InkStyle.has_post`, e.g. ``"wash"``)
+draws the same ink into an offscreen target (ink grey, depth and normal packed
+in one RGBA8 image) and then, in the same frame, ``shaders/post.frag``: paper
+grain and light, ink bleeding into the paper (not across a nearer surface),
+edge darkening, crease and depth-discontinuity lines, dry brush and far pale
+(:func:`.program.post_state` gives its inputs, :mod:`.post_reference` is its
+NumPy reference, :meth:`InkRenderer.post_inputs` reads the target back).  A
+style without one (``"line"``, ``"paper"``) takes none of this path.
+
 The per-view quantities ``n·v``, ``k_r``, ``D_w k_r`` and the suggestive
 contour test are computed in the **vertex shader** from attributes uploaded
 once per mesh (the paper's future work); no CPU work per frame.  The NumPy
@@ -150,6 +159,8 @@ class InkRenderer:
         self._plain: OrderedDict = OrderedDict()
         self._textures: OrderedDict = OrderedDict()
         self._loaded: dict = {}
+        self._post_target = None
+        self._paper: OrderedDict = OrderedDict()
         self._gl = None
         from .pyrender_adapter import GLSession
 
@@ -192,10 +203,15 @@ class InkRenderer:
         if gl is None:
             return
         try:
-            for tex in self._textures.values():
+            for tex in list(self._textures.values()) + list(self._paper.values()):
                 gl.delete_texture(tex)
+            if self._post_target is not None:
+                gl.make_current()
+                self._post_target.delete()
         except Exception:
             pass  # the context goes next, and its textures with it
+        self._post_target = None
+        self._paper.clear()
         gl.close()
         self._gl = None
         self._entries.clear()
@@ -493,7 +509,7 @@ class InkRenderer:
 
         post = None
         if st.outline_px > 0:
-            hull = session.programs.ink_program("outline.vert", "outline.frag", {})
+            hull = session.programs.ink_program("outline.vert", "outline.frag", {"POST": fs.defines["POST"]})
             V = np.linalg.inv(cm.pose)
             P = pc.get_projection_matrix(width=self.width, height=self.height)
             prim = e.pmesh.primitives[0]
@@ -507,14 +523,83 @@ class InkRenderer:
                 hull.set_uniform("viewport", np.array([self.width, self.height], dtype=float))
                 hull.set_uniform("outline_px", float(st.outline_px))
                 hull.set_uniform("line_color", ink)
+                if "post_depth" in fs.uniforms:
+                    hull.set_uniform("post_depth", fs.uniforms["post_depth"])
                 session.draw_back_faces(prim, hull)
 
-        color, depth = session.render(self._scene, RenderFlags.FLAT, program=prog, depth=return_depth,
-                                      post_draw=post)
+        if st.has_post:
+            bounds = _program.object_bounds(e.attrs, fs, self.width, self.height)
+            color, depth = self._render_post(st, prog, return_depth, post, bounds)
+        else:
+            color, depth = session.render(self._scene, RenderFlags.FLAT, program=prog, depth=return_depth,
+                                          post_draw=post)
         self.last_frame_ms = (time.perf_counter() - t0) * 1000.0
         if return_depth:
             return color, depth * np.float32(e.attrs.space.scale)  # model units → mesh units
         return color
+
+    # ------------------------------------------------------------------ post pass
+    def _paper_texture(self, seed: int) -> int:
+        tex = self._paper.get(seed)
+        if tex is None:
+            tex = self._session().make_texture(_program.paper_tile(seed), "nearest")
+            self._paper[seed] = tex
+            while len(self._paper) > 4:
+                _, old = self._paper.popitem(last=False)
+                self._session().delete_texture(old)
+        else:
+            self._paper.move_to_end(seed)
+        return tex
+
+    def _render_post(self, st, prog, return_depth, post_draw, bounds):
+        """The ink draw into an offscreen target, then the post pass (``shaders/post.frag``)."""
+        from pyrender.constants import RenderFlags
+
+        from .pyrender_adapter import PostTarget, render_with_post
+
+        session = self._session()
+        # depth is blitted into a single-sampled output; a multisampled one needs the shader to write it
+        ps = _program.post_state(st, depth_out=return_depth and self.antialias, bounds=bounds)
+        post_prog = session.programs.ink_program("post.vert", "post.frag", ps.defines)
+        if self._post_target is None:
+            self._post_target = PostTarget()
+        units = dict(_program.POST_TEXTURE_UNITS)
+        if not ps.defines["POST_DEPTH_OUT"]:
+            units.pop("depth_buf")
+        self._last_post = ps
+        u = ps.uniforms
+        paper_key = (ps.seed, tuple(u["paper_rgb"]), u["relief"], tuple(sorted(ps.defines.items())))
+        return render_with_post(session, self._post_target, self._scene, RenderFlags.FLAT, prog, post_prog,
+                                u, units, self._paper_texture(ps.seed), paper_key=paper_key,
+                                depth=return_depth, post_draw=post_draw)
+
+    @_holds_context
+    def post_inputs(self):
+        """The last post-pass frame's inputs: what the ink draw wrote and the post pass read.
+
+        For the NumPy reference (:func:`inkedu.render.post_reference.apply`) and tests.
+
+        Returns
+        -------
+        dict
+            ``ink``: (h, w, 4) uint8, top row first (the packed ink buffer, see
+            :class:`inkedu.render.program.PostState`); ``depth``: (h, w) float32
+            window depth; ``state``: the frame's
+            :class:`~inkedu.render.program.PostState`; ``paper``: the paper tile.
+
+        Raises
+        ------
+        BackendError
+            No frame with a post pass has been rendered.
+        """
+        if self._post_target is None or self._post_target.fbo is None:
+            from ..errors import BackendError as _BE
+
+            raise _BE("no frame with a post pass has been rendered (use a style with one, e.g. 'wash')")
+        out = self._post_target.read()
+        out["state"] = self._last_post
+        out["paper"] = _program.paper_tile(self._last_post.seed)
+        return out
 
     @_holds_context
     def per_view(self, mesh, camera=None, style=None, *, curvature=None, **overrides):

@@ -11,6 +11,11 @@
 //   COMBINE_DARKEN  0: multiply (ink over ink: c1 * c2 / paper), 1: darken (min)
 //   SUGGESTIVE  1: draw rtsc suggestive contours (zero crossings of k_r with
 //               sc_test > 0, front-facing) as thin ink lines
+//   POST        1: a post pass follows (shaders/post.frag). The output then packs,
+//               in its four bytes, the ink grey c (r), the normalised view depth
+//               in 12 bits and the view normal in 6 + 6 bits (octahedral); see
+//               inkedu.render.program.PostState. The ramps then hold ink density
+//               (white paper, black ink).
 
 in vec3 v_tex;        // t1 (pass 1), t2 (pass 2), u (second signal)
 #if SUGGESTIVE
@@ -36,7 +41,27 @@ float pass1_coord() {
 #endif
 }
 
-out vec4 frag_color;
+layout(location = 0) out vec4 frag_color;
+#if POST
+in vec4 v_post;              // view normal, normalised view depth
+
+// c, z in [0, 1] and a unit normal as four bytes (inkedu.render.program.PostState):
+// r = c8, g = z12 >> 4, b = (z12 & 15) << 4 | ox >> 2, a = (ox & 3) << 6 | oy,
+// z12 = round(4094 z) (4095 = background), (ox, oy) the octahedral normal in 6 bits each
+vec4 pack_post(float c, float z, vec3 n) {
+    n /= abs(n.x) + abs(n.y) + abs(n.z);
+    vec2 o = n.xy;
+    if (n.z < 0.0) {
+        o = (1.0 - abs(n.yx)) * vec2(n.x >= 0.0 ? 1.0 : -1.0, n.y >= 0.0 ? 1.0 : -1.0);
+    }
+    vec2 q = floor(clamp(o * 0.5 + 0.5, 0.0, 1.0) * 63.0 + 0.5);
+    float zq = floor(clamp(z, 0.0, 1.0) * 4094.0 + 0.5);
+    float zh = floor(zq / 16.0);
+    float qh = floor(q.x / 4.0);
+    return vec4(floor(clamp(c, 0.0, 1.0) * 255.0 + 0.5), zh, (zq - zh * 16.0) * 16.0 + qh,
+                (q.x - qh * 4.0) * 64.0 + q.y) / 255.0;
+}
+#endif
 
 void main() {
 #if PASSES == 1
@@ -60,5 +85,9 @@ void main() {
         c = mix(c, line_color, line);
     }
 #endif
+#if POST
+    frag_color = pack_post(dot(c, vec3(1.0 / 3.0)), v_post.w, v_post.xyz);
+#else
     frag_color = vec4(clamp(c, 0.0, 1.0), 1.0);
+#endif
 }

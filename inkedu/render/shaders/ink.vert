@@ -21,6 +21,8 @@
 //   MODE_MIN    exactly one is defined: the mode
 //   PERVIEW_CPU 1 when n.v, k_r, D_w k_r, sc_test come from the CPU buffer
 //   SUGGESTIVE  1 when the suggestive-contour overlay needs v_sc3
+//   POST        1 when a post pass follows (inkedu.render.program.post_state):
+//               the fragment stage also needs the view normal and depth (v_post)
 
 layout(location = 0) in vec3 position;
 layout(location = 1) in vec3 normal;
@@ -59,6 +61,10 @@ uniform int light_at_eye;
 out vec3 v_tex;
 #if SUGGESTIVE
 out vec3 v_sc3;
+#endif
+#if POST
+uniform vec2 post_depth;     // z0, 1/(z1 - z0): view depth across the bounding sphere -> 0..1
+out vec4 v_post;             // view-space normal, normalised view depth
 #endif
 
 float map_value(float value) {
@@ -146,4 +152,8 @@ void main() {
     v_sc3 = vec3(kr, sc, ndotv);
 #endif
     gl_Position = P * V * vec4(wp, 1.0);
+#if POST
+    // the view depth is clip w for a perspective projection (pyrender's, program.projection_matrix)
+    v_post = vec4(mat3(V) * n, (gl_Position.w - post_depth.x) * post_depth.y);
+#endif
 }

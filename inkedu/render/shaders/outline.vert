@@ -13,6 +13,10 @@ uniform mat4 V;
 uniform mat4 P;
 uniform vec2 viewport;     // pixels
 uniform float outline_px;  // how far the shell reaches past the rim, pixels
+#if POST
+uniform vec2 post_depth;   // as in ink.vert: view depth -> 0..1 across the bounding sphere
+out float v_z;
+#endif
 
 void main() {
     vec4 c = P * V * M * vec4(position, 1.0);
@@ -23,4 +27,7 @@ void main() {
         c.xy += (nd / len) * (2.0 * outline_px / viewport) * c.w;
     }
     gl_Position = c;
+#if POST
+    v_z = (-(V * M * vec4(position, 1.0)).z - post_depth.x) * post_depth.y;
+#endif
 }
