@@ -15,6 +15,20 @@ For each mesh and mode, at a few orbit views (512² by default), this prints
   3 px inside the silhouette (those the contour strokes cannot explain).
 * ``ink%`` — dark pixels as a share of the object's pixels (how much of the
   surface is not paper).
+* ``prec%`` — precision of the interior ink: the share of dark pixels more
+  than 3 px inside the silhouette that lie within 3 px of a suggestive contour
+  (as for ``sc2px``; curvature modes) or of an occluding contour (``n·v`` below
+  0.03 on the front side, drawn by the renderer's pass 1 with a thin hard ramp,
+  plus depth discontinuities of more than 5 % between 4-neighbours). Recall
+  (``sc2px``) says how many contour pixels are inked; precision how much of the
+  ink is on them (crease lines and washes of form count against it).
+* ``mid%`` — mid-tone share: object pixels with grey in [64, 192]. Goal for
+  ``wash`` >= 25 %.
+* ``tones`` — distinct tones: how many of the 8 grey bins of width 32 hold at
+  least 1 % of the object's pixels. Goal for ``wash`` >= 5.
+* ``bg`` / ``bg_sd`` — paper visibility: mean and standard deviation of the
+  grey of the background (non-object) pixels. Goal for ``wash``: mean >= 200,
+  sd >= 2 (the paper is there, and it is not a flat fill).
 
 "Dark" means grey < 128 (of 255); the image's grey is the mean of R, G, B.
 Run::
@@ -22,6 +36,7 @@ Run::
     python bench/look.py                       # all modes, the shared real meshes
     python bench/look.py --meshes koala_100k.obj --modes radial --views 4
     python bench/look.py --style smooth=0 dead_zone=0   # see what the defaults buy
+    python bench/look.py --preset wash --meshes all --modes radial mean   # the ink-wash goals
 
 Meshes come from ``../shared/meshes`` (names) or the bundled set
 (``inkedu.data`` names).
@@ -31,6 +46,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+import warnings
 
 import numpy as np
 from _common import inkedu, load_average, shared_dir
@@ -80,8 +96,59 @@ def sc_pixels(renderer, mesh, camera):
     """rtsc suggestive-contour pixels (raw curvature), 1 px lines on blank paper."""
     blank = inkedu.InkRamp(stroke_width=0.0, softness=0.0)
     img = renderer.render(mesh, mode="radial", camera=camera, ramp1=blank, ramp2=blank,
-                          suggestive=True, line_width=1.0, smooth=0, line_color=0.0)
+                          suggestive=True, line_width=1.0, smooth=0, line_color=0.0, style="line")
     return grey(img) < DARK
+
+
+def contour_pixels(renderer, mesh, camera):
+    """Occluding contours: front-side n·v < 0.03 (pass 1 with a thin hard ramp), the silhouette,
+    and depth discontinuities of more than 5 % between 4-neighbours."""
+    thin = inkedu.InkRamp(stroke_width=0.03, softness=0.0, filter="nearest")
+    img, depth = renderer.render(mesh, mode="contour", camera=camera, ramp1=thin, min_stroke_px=1.0,
+                                 style="line", return_depth=True)
+    out = grey(img) < DARK
+    mask = depth > 0
+    out |= silhouette(mask)
+    z = np.where(mask, depth, np.inf)
+    for ax in (0, 1):
+        a, b = np.take(z, range(z.shape[ax] - 1), axis=ax), np.take(z, range(1, z.shape[ax]), axis=ax)
+        with np.errstate(invalid="ignore"):
+            jump = np.abs(a - b) > 0.05 * np.minimum(a, b)
+        near = np.where(a < b, jump, False), np.where(b < a, jump, False)  # mark the nearer side
+        pad = [(0, 0), (0, 0)]
+        pad[ax] = (0, 1)
+        out |= np.pad(near[0], pad) & mask
+        pad[ax] = (1, 0)
+        out |= np.pad(near[1], pad) & mask
+    return out
+
+
+def precision(img, mask, near, radius=3.0, inside=3):
+    """Share of the dark pixels more than ``inside`` px within the silhouette that lie within
+    ``radius`` px of a ``near`` pixel."""
+    dark = (grey(img) < DARK) & mask
+    dark &= ndimage.distance_transform_edt(mask) > inside
+    if not dark.any():
+        return float("nan")
+    if not near.any():
+        return 0.0
+    dist = ndimage.distance_transform_edt(~near)
+    return float((dist[dark] <= radius).mean())
+
+
+def tone_stats(img, mask):
+    """Mid-tone share, distinct tones (bins of 32 holding >= 1 % of the object) and the paper's grey."""
+    g = grey(img)
+    obj = g[mask]
+    bg = g[~mask]
+    out = dict(mid=float("nan"), tones=float("nan"), bg=float("nan"), bg_sd=float("nan"))
+    if obj.size:
+        out["mid"] = float(((obj >= 64) & (obj <= 192)).mean())
+        hist = np.bincount(np.clip(obj // 32, 0, 7).astype(int), minlength=8) / obj.size
+        out["tones"] = float((hist >= 0.01).sum())
+    if bg.size:
+        out["bg"], out["bg_sd"] = float(bg.mean()), float(bg.std())
+    return out
 
 
 def sc_near_ink(img, sc, mask, radius=2.0, inside=0):
@@ -98,15 +165,25 @@ def sc_near_ink(img, sc, mask, radius=2.0, inside=0):
     return float((dist[sel] <= radius).mean())
 
 
-def measure(renderer, mesh, mode, camera, **style):
-    img, depth = renderer.render(mesh, mode=mode, camera=camera, return_depth=True, **style)
+def measure(renderer, mesh, mode, camera, preset="line", refs=None, **style):
+    """The metrics of one image; ``refs`` caches the reference pixels (sc, contours) per camera."""
+    img, depth = renderer.render(mesh, mode=mode, camera=camera, return_depth=True, style=preset, **style)
     mask = depth > 0
+    refs = {} if refs is None else refs
     out = dict(contour=contour_coverage(img, mask), speckle=speckle(img, mask),
                ink=float((grey(img)[mask] < DARK).mean()) if mask.any() else float("nan"))
+    out.update(tone_stats(img, mask))
+    if "contours" not in refs:
+        refs["contours"] = contour_pixels(renderer, mesh, camera)
+    near = refs["contours"]
     if inkedu.modes.get(mode).needs_curvature:
-        sc = sc_pixels(renderer, mesh, camera)
+        if "sc" not in refs:
+            refs["sc"] = sc_pixels(renderer, mesh, camera)
+        sc = refs["sc"]
         out["sc2px"] = sc_near_ink(img, sc, mask)
         out["sc2px_in"] = sc_near_ink(img, sc, mask, inside=3)
+        near = near | sc
+    out["prec"] = precision(img, mask, near)
     return out, img
 
 
@@ -132,8 +209,11 @@ def parse_style(items):
 
 
 def main(argv=None):
+    warnings.filterwarnings("ignore", "Mean of empty slice", RuntimeWarning)  # sc2px in contour mode
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--meshes", nargs="+", default=None)
+    ap.add_argument("--meshes", nargs="+", default=None,
+                    help="mesh names (shared or bundled); 'all': every mesh in ../shared/meshes")
+    ap.add_argument("--preset", default="line", help="the InkStyle preset (line, wash, ...)")
     ap.add_argument("--modes", nargs="+", default=list(MODES))
     ap.add_argument("--size", type=int, default=512)
     ap.add_argument("--views", type=int, default=3, help="orbit views per mesh (azimuths spread, elevation 15)")
@@ -141,35 +221,47 @@ def main(argv=None):
     ap.add_argument("--save", help="save a contact sheet PNG here")
     a = ap.parse_args(argv)
     names = a.meshes
+    d = shared_dir()
+    if names == ["all"]:
+        names = sorted(p.name for p in (d / "meshes").glob("*.obj")) if d is not None else ["rock", "vase"]
     if names is None:
-        d = shared_dir()
         names = [n for n in DEFAULT_MESHES if d is not None and (d / "meshes" / n).exists()] or ["rock", "vase"]
     style = parse_style(a.style)
-    print(f"# inkedu look metrics, {a.size}², {a.views} views, style {style or 'defaults'}, load {load_average()}")
+    print(f"# inkedu look metrics, {a.size}², {a.views} views, preset {a.preset}, overrides {style or 'none'}, "
+          f"load {load_average()}")
     print(f"# dark = grey < {DARK}; speckle blobs < {SMALL_BLOB} px; goals: contour >= 95, speckle <= 5, "
-          "radial sc2px >= 70")
-    print(f"{'mesh':<26} {'mode':<9} {'contour%':>9} {'speckle%':>9} {'sc2px%':>7} {'sc2px_in%':>9} {'ink%':>6}")
+          "radial sc2px >= 70; wash: mid >= 25, tones >= 5, bg >= 200, bg_sd >= 2")
+    print(f"{'mesh':<26} {'mode':<9} {'contour%':>9} {'speckle%':>9} {'sc2px%':>7} {'sc2px_in%':>9} {'ink%':>6} "
+          f"{'prec%':>6} {'mid%':>6} {'tones':>5} {'bg':>6} {'bg_sd':>5}")
     rows, sheet = [], []
+    keys = ("contour", "speckle", "sc2px", "sc2px_in", "ink", "prec", "mid", "tones", "bg", "bg_sd")
+
+    def pct(x):
+        return "   -" if not np.isfinite(x) else f"{100 * x:.1f}"
+
+    def num(x, fmt):
+        return "   -" if not np.isfinite(x) else format(x, fmt)
+
     with inkedu.InkRenderer(a.size, a.size) as r:
         for name in names:
             mesh = load(name)
             cams = [inkedu.orbit(mesh, azimuth=35 + 360.0 * i / a.views, elevation=15) for i in range(a.views)]
+            refs = [{} for _ in cams]
             line = []
             for mode in a.modes:
                 ms = []
-                for cam in cams:
-                    m, img = measure(r, mesh, mode, cam, **style)
+                for cam, ref in zip(cams, refs):
+                    m, img = measure(r, mesh, mode, cam, a.preset, ref, **style)
                     ms.append(m)
                     if cam is cams[0]:
                         line.append(img)
-                agg = {k: float(np.nanmean([m.get(k, np.nan) for m in ms])) for k in
-                       ("contour", "speckle", "sc2px", "sc2px_in", "ink")}
+                agg = {k: float(np.nanmean([m.get(k, np.nan) for m in ms])) for k in keys}
+                agg["tones"] = float(np.nanmin([m["tones"] for m in ms]))  # the worst view
                 rows.append(dict(mesh=name, mode=mode, **agg))
-
-                def pct(x):
-                    return "   -" if not np.isfinite(x) else f"{100 * x:.1f}"
                 print(f"{name:<26} {mode:<9} {pct(agg['contour']):>9} {pct(agg['speckle']):>9} "
-                      f"{pct(agg['sc2px']):>7} {pct(agg['sc2px_in']):>9} {pct(agg['ink']):>6}")
+                      f"{pct(agg['sc2px']):>7} {pct(agg['sc2px_in']):>9} {pct(agg['ink']):>6} "
+                      f"{pct(agg['prec']):>6} {pct(agg['mid']):>6} {num(agg['tones'], '.0f'):>5} "
+                      f"{num(agg['bg'], '.1f'):>6} {num(agg['bg_sd'], '.1f'):>5}")
                 sys.stdout.flush()
             sheet.append(np.concatenate(line, axis=1))
     if a.save:
@@ -182,11 +274,18 @@ def main(argv=None):
     print("# mean over meshes:")
     for mode in a.modes:
         sel = [r_ for r_ in rows if r_["mode"] == mode]
-        c = np.nanmean([r_["contour"] for r_ in sel])
-        s = np.nanmean([r_["speckle"] for r_ in sel])
-        sc = np.nanmean([r_["sc2px"] for r_ in sel]) if mode != "contour" else float("nan")
-        print(f"#   {mode:<9} contour {100 * c:5.1f}%  speckle {100 * s:5.1f}%"
-              + (f"  sc2px {100 * sc:5.1f}%" if np.isfinite(sc) else ""))
+        mean = {k: float(np.nanmean([r_[k] for r_ in sel])) for k in keys}
+        worst = dict(contour=min(r_["contour"] for r_ in sel), speckle=max(r_["speckle"] for r_ in sel),
+                     mid=min(r_["mid"] for r_ in sel), tones=min(r_["tones"] for r_ in sel),
+                     bg=min(r_["bg"] for r_ in sel), bg_sd=min(r_["bg_sd"] for r_ in sel))
+        sc = mean["sc2px"] if mode != "contour" else float("nan")
+        print(f"#   {mode:<9} contour {100 * mean['contour']:5.1f}%  speckle {100 * mean['speckle']:5.1f}%"
+              + (f"  sc2px {100 * sc:5.1f}%" if np.isfinite(sc) else "")
+              + f"  prec {100 * mean['prec']:5.1f}%  mid {100 * mean['mid']:5.1f}%  bg {mean['bg']:.1f}"
+              + f"  | worst mesh: contour {100 * worst['contour']:.1f}%  speckle {100 * worst['speckle']:.1f}%"
+              + f"  mid {100 * worst['mid']:.1f}%  tones {worst['tones']:.0f}  bg {worst['bg']:.1f}"
+              + f"  bg_sd {worst['bg_sd']:.1f}"
+              + (f"  sc2px {100 * min(r_['sc2px'] for r_ in sel):.1f}%" if np.isfinite(sc) else ""))
     return rows
 
 

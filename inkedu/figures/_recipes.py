@@ -162,7 +162,10 @@ def breakdown(mesh, mode="radial", view=None, style=None, size=384, *, supersamp
 
 
 def gallery_ramps() -> dict:
-    """A small gallery of ramps: the default, hard-edged, thin, thick, soft, toned, toon.
+    """A small gallery of ramps: the default, hard-edged, thin, thick, soft, toned, wash tones, toon.
+
+    ``"wash tones"`` is the ``wash`` preset's pass-1 ramp: the five ink tones
+    (焦浓重淡清) in the stroke's transition and the light wash of form above it.
 
     Returns
     -------
@@ -178,6 +181,7 @@ def gallery_ramps() -> dict:
         "thick stroke": InkRamp(stroke_width=0.35),
         "soft wash": InkRamp(stroke_width=0.1, softness=0.6),
         "4 grey tones": InkRamp(tones=4),
+        "wash tones": InkStyle.preset("wash").ramps("contour")[0],
         "toon, 3 tones": ToonRamp(3),
     }
 
