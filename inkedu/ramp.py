@@ -229,6 +229,11 @@ class InkRamp(RampBase):
     wash_falloff : float in [0.1, 8]
         Exponent of ``(1 - v)``: larger values keep the wash nearer the
         stroke end.
+    layers : float in [0, 1]
+        With ``tones``: how far the wash, too, snaps down to the tone levels
+        (``p += layers·(q(p) - p)``, ``q`` the quantised paper fraction): flat
+        layered washes (积墨) rather than a smooth gradient. 0: only the
+        stroke transition is quantised.
     filter : {"linear", "nearest"}
         Texture filter: ``"linear"`` (the paper's ``GL_LINEAR``, soft strokes)
         or ``"nearest"`` (hard toon-like edges).
@@ -254,13 +259,15 @@ class InkRamp(RampBase):
 
     def __init__(self, stroke_width: float = 0.22, softness: float = 0.12, tones=None,
                  paper=1.0, ink=0.0, pale: float = 0.7, grain: float = 0.0, seed: int = 0,
-                 filter: str = "linear", size=(256, 32), wash: float = 0.0, wash_falloff: float = 1.0):
+                 filter: str = "linear", size=(256, 32), wash: float = 0.0, wash_falloff: float = 1.0,
+                 layers: float = 0.0):
         self.stroke_width = _fraction(stroke_width, "stroke_width")
         self.softness = _fraction(softness, "softness")
         self.pale = _fraction(pale, "pale")
         self.grain = _fraction(grain, "grain")
         self.wash = _fraction(wash, "wash")
         self.wash_falloff = _fraction(wash_falloff, "wash_falloff", 0.1, 8.0)
+        self.layers = _fraction(layers, "layers")
         self.filter = _check_filter(filter)
         self.paper_rgb = as_color(paper, "paper")
         self.ink_rgb = as_color(ink, "ink")
@@ -300,11 +307,14 @@ class InkRamp(RampBase):
         else:
             x = np.clip((v - sw) / soft, 0.0, 1.0)
             p = x * x * (3.0 - 2.0 * x)
-        if self.tones is not None:
-            levels = np.asarray(self.tones)
-            idx = np.clip(np.searchsorted(levels, p, side="right") - 1, 0, len(levels) - 1)
-            p = np.where(p >= 1.0, 1.0, levels[idx])
-        return p
+        return self._quantise(p)
+
+    def _quantise(self, p):
+        if self.tones is None:
+            return p
+        levels = np.asarray(self.tones)
+        idx = np.clip(np.searchsorted(levels, p, side="right") - 1, 0, len(levels) - 1)
+        return np.where(p >= 1.0, 1.0, levels[idx])
 
     def _build(self, h, w) -> np.ndarray:
         v = (np.arange(h) + 0.5) / h
@@ -312,6 +322,8 @@ class InkRamp(RampBase):
         p = self.profile(v)[:, None]  # (h, 1) paper fraction
         if self.wash > 0:  # a grey interior: ink over ink, paper fractions multiply
             p = p * (1.0 - self.wash * (1.0 - v[:, None]) ** self.wash_falloff)
+            if self.layers > 0:
+                p = p + self.layers * (self._quantise(p) - p)
         ink_amount = (1.0 - p) * (1.0 - self.pale * u[None, :])  # (h, w)
         if self.grain > 0:
             rng = np.random.default_rng(self.seed)
@@ -369,6 +381,7 @@ class InkRamp(RampBase):
         self.grain = 0.0
         self.wash = 0.0
         self.wash_falloff = 1.0
+        self.layers = 0.0
         self.seed = 0
         self.filter = _check_filter(filter)
         self._texture = np.ascontiguousarray(arr[::-1])

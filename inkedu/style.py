@@ -302,6 +302,10 @@ class InkStyle:
     wash_falloff: float = _f(1.0, "float", "exponent of (1 - n·v) in the wash: larger keeps the wash nearer the "
                              "silhouette", "inkedu", "ink wash", low=0.1, high=8.0, step=0.05, modes="ink",
                              ui=(0.25, 4.0))
+    wash_layers: float = _f(0.0, "float", "with ramp_tones: the wash snaps down to the tone levels by this much "
+                            "(p += wash_layers·(q(p) - p)): flat layered washes instead of a smooth gradient",
+                            "inkedu; layered ink (积墨) of ink painting", "ink wash", low=0.0, high=1.0, step=0.05,
+                            modes="ink")
     # ---- lines
     suggestive: bool = _f(False, "bool", "overlay rtsc's suggestive contours (zero crossings of k_r with "
                           "D_w k_r / n·v above threshold) as thin lines",
@@ -514,13 +518,13 @@ class InkStyle:
             return _cached_ramp(("toon", self.tones, self.filter or "nearest", paper)), None
         r1 = self.ramp1 if self.ramp1 is not None else _cached_ramp(
             ("ink", self.stroke_width, self.softness, self.ramp_tones, paper, ink, self.pale, "linear",
-             self.wash, self.wash_falloff))
+             self.wash, self.wash_falloff, self.wash_layers))
         r1 = _with_filter(r1, self.filter)
         if m.ramps == "contour":
             return r1, None
         r2 = self.ramp2 if self.ramp2 is not None else _cached_ramp(
             ("ink", self.feature_width, self.feature_softness, self.ramp_tones, paper, ink,
-             self.pale, "linear", 0.0, 1.0))
+             self.pale, "linear", 0.0, 1.0, 0.0))
         return r1, _with_filter(r2, self.filter)
 
     @property
@@ -811,9 +815,9 @@ def _cached_ramp(key):
             _, levels, filt, paper = key
             r = ToonRamp(levels, filter=filt, paper=paper)
         else:
-            _, sw, soft, tones, paper, ink, pale, filt, wash, falloff = key
+            _, sw, soft, tones, paper, ink, pale, filt, wash, falloff, layers = key
             r = InkRamp(stroke_width=sw, softness=soft, tones=tones, paper=paper, ink=ink, pale=pale,
-                        filter=filt, wash=wash, wash_falloff=falloff)
+                        filter=filt, wash=wash, wash_falloff=falloff, layers=layers)
         _RAMPS[key] = r
         while len(_RAMPS) > 64:
             _RAMPS.popitem(last=False)
@@ -838,7 +842,7 @@ _INFO: dict[str, FieldInfo] = {
     for f in dataclasses.fields(InkStyle)
 }
 # the fields that shape each parametric ramp (refused while that pass has a custom ramp)
-_SHAPES_RAMP1 = ("stroke_width", "softness", "wash", "wash_falloff")
+_SHAPES_RAMP1 = ("stroke_width", "softness", "wash", "wash_falloff", "wash_layers")
 _SHAPES_RAMP2 = ("feature_width", "feature_softness")
 
 _LINE = InkStyle()
@@ -849,9 +853,9 @@ _PAPER = InkStyle(
     dead_zone=0.0, fade=0.0, smooth=0, min_stroke_px=0.0, combine="multiply",
 )
 _WASH = _LINE.replace(
-    ramp_tones="five", wash=0.55, wash_falloff=0.7, softness=0.2, feature_width=0.05, feature_softness=0.9,
-    paper=(0.96, 0.94, 0.89), ink=(0.07, 0.065, 0.06),
-    paper_grain=0.35, paper_relief=0.06, bleed=0.8, bleed_px=4.0, edge_darkening=1.0, dry_brush=0.4,
+    ramp_tones="five", wash=0.45, wash_falloff=0.7, wash_layers=0.6, softness=0.2, feature_width=0.05,
+    feature_softness=0.9, paper=(0.96, 0.94, 0.89), ink=(0.07, 0.065, 0.06),
+    paper_grain=0.6, paper_relief=0.06, bleed=0.8, bleed_px=4.0, edge_darkening=1.0, dry_brush=0.4,
     dry_threshold=0.55, edge_lines=0.9, crease_deg=40.0, depth_step=0.02, far_pale=0.45)
 _XIEYI = _WASH.replace(
     ramp_tones=None, stroke_width=0.3, softness=0.18, wash=0.45, wash_falloff=1.6, feature_width=0.12,

@@ -251,6 +251,12 @@ def test_wash_ramp_has_a_grey_interior():
     assert np.all(base.sample(v) == 255)
     with pytest.raises(ParameterError, match="wash_falloff"):
         InkRamp(wash_falloff=0.0)
+    # layered washes: with tones the wash snaps toward the levels, flat bands instead of a gradient
+    smooth = InkRamp(tones=FIVE_TONES, wash=0.5)
+    layered = InkRamp(tones=FIVE_TONES, wash=0.5, layers=1.0)
+    vv = np.linspace(0.45, 0.95, 60)
+    assert len(np.unique(layered.sample(vv).round())) <= 4 < len(np.unique(smooth.sample(vv).round()))
+    assert np.all(layered.sample(vv) <= smooth.sample(vv) + 1e-9)  # snapped down: never lighter
 
 
 def test_five_tones_and_the_new_fields():
@@ -266,7 +272,7 @@ def test_five_tones_and_the_new_fields():
     # with a post pass the ramps hold ink density; the post pass paints paper and ink
     assert np.allclose(r1.paper_rgb, 1.0) and np.allclose(r1.ink_rgb, 0.0)
     assert InkStyle.preset("wash").paper != (1.0, 1.0, 1.0)
-    for name in POST_FIELDS + ("wash", "wash_falloff", "bleed_px", "dry_threshold", "crease_deg",
+    for name in POST_FIELDS + ("wash", "wash_falloff", "wash_layers", "bleed_px", "dry_threshold", "crease_deg",
                                "depth_step", "paper_seed"):
         info = InkStyle.field_info(name)
         assert info.group in ("ink wash", "post") and info.default == getattr(InkStyle(), name)
