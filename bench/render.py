@@ -17,7 +17,10 @@ generated ``rock_150k`` (150K). Run::
     python bench/render.py --json out.json
 
 Targets (2-core CPU, Mesa llvmpipe, 512², AA off): radial >= 40 fps at 100K
-triangles, view-independent modes >= 35 fps at 150K, every mode <= 1.2x plain.
+triangles, view-independent modes >= 35 fps at 150K, every mode <= 1.2x plain,
+a ``wash`` frame <= 1.5x a ``line`` frame. Besides the wall time, the process
+CPU time per frame (llvmpipe's threads included) is reported: on a machine
+shared with other jobs it is the steadier of the two.
 This is a benchmark, not a test: numbers depend on the machine and its load
 (printed with the results).
 """
@@ -27,7 +30,9 @@ from __future__ import annotations
 import argparse
 import json
 import platform
+import statistics
 import sys
+import time
 
 from _common import inkedu, load_average, median, shared_mesh, timed
 
@@ -63,11 +68,23 @@ def _mode_style(m, overrides):
     return base, st
 
 
-def bench_one(renderer, mesh, frames, warmup, modes, styles=("line",), **overrides):
-    """Median ms per frame for every (mode, style) and for plain pyrender, interleaved per camera."""
+def _cpu_timed(fn):
+    """(wall ms, process CPU ms) of fn(): the CPU time counts llvmpipe's threads too and is
+    less disturbed by other processes on a shared machine than the wall time."""
+    c = time.process_time()
+    ms, out = timed(fn)
+    return ms, (time.process_time() - c) * 1000.0, out
+
+
+def bench_one(renderer, mesh, frames, warmup, modes, styles=("line",), cpu=None, **overrides):
+    """Median ms per frame for every (mode, style) and for plain pyrender, interleaved per camera.
+
+    ``cpu``, a dict, receives the median process CPU ms per key as well.
+    """
     keys = [(m, st) for st in styles for m in modes]
     times = {k: [] for k in keys}
     times["plain"] = []
+    cpus = {k: [] for k in times}
     for m, st in keys:  # upload + curvature + auto gains outside the timing
         base, kw = _mode_style(m, overrides)
         renderer.render(mesh, mode=base, camera=inkedu.orbit(mesh), style=st, **kw)
@@ -76,12 +93,17 @@ def bench_one(renderer, mesh, frames, warmup, modes, styles=("line",), **overrid
         cam = inkedu.orbit(mesh, azimuth=360.0 * i / max(frames, 1), elevation=15.0)
         for m, st in keys:
             base, kw = _mode_style(m, overrides)
-            ms, _ = timed(lambda b=base, s=st, k=kw, c=cam: renderer.render(mesh, mode=b, camera=c, style=s, **k))
+            ms, cms, _ = _cpu_timed(lambda b=base, s=st, k=kw, c=cam: renderer.render(mesh, mode=b, camera=c,
+                                                                                       style=s, **k))
             if i >= warmup:
                 times[(m, st)].append(ms)
-        ms, _ = timed(lambda c=cam: renderer.render_plain(mesh, camera=c))
+                cpus[(m, st)].append(cms)
+        ms, cms, _ = _cpu_timed(lambda c=cam: renderer.render_plain(mesh, camera=c))
         if i >= warmup:
             times["plain"].append(ms)
+            cpus["plain"].append(cms)
+    if cpu is not None:
+        cpu.update({k: median(v) for k, v in cpus.items()})
     return {k: median(v) for k, v in times.items()}
 
 
@@ -108,19 +130,23 @@ def main(argv=None):
                     print(f"# GL renderer: {r.gl_renderer} ({r.backend}), AA {'on' if a.aa else 'off'}, "
                           f"per_view={a.per_view}, {a.frames} frames after {a.warmup} warm-up")
                     print(f"{'mesh':<11} {'faces':>7} {'size':>5} {'style':<7} {'mode':<14} {'ms':>8} {'fps':>7} "
-                          f"{'x plain':>8} {'x line':>7}")
-                res = bench_one(r, mesh, a.frames, a.warmup, a.modes, a.styles, per_view=a.per_view)
+                          f"{'x plain':>8} {'x line':>7} {'cpu ms':>7} {'cpu x line':>10}")
+                cpu = {}
+                res = bench_one(r, mesh, a.frames, a.warmup, a.modes, a.styles, cpu=cpu, per_view=a.per_view)
             plain = res["plain"]
             for key in [(m, st) for st in a.styles for m in a.modes] + ["plain"]:
                 m, st = key if key != "plain" else ("plain", "-")
                 ms = res[key]
                 line_ms = res.get((m, "line"))
+                line_cpu = cpu.get((m, "line"))
                 row = dict(mesh=name, faces=int(len(mesh.faces)), size=size, style=st, mode=m, ms=ms,
-                           fps=1000.0 / ms, ratio=ms / plain, vs_line=(ms / line_ms) if line_ms else None)
+                           fps=1000.0 / ms, ratio=ms / plain, vs_line=(ms / line_ms) if line_ms else None,
+                           cpu_ms=cpu[key], cpu_vs_line=(cpu[key] / line_cpu) if line_cpu else None)
                 rows.append(row)
                 vs = f"{row['vs_line']:7.2f}" if row["vs_line"] is not None else f"{'':7}"
+                cvs = f"{row['cpu_vs_line']:10.2f}" if row["cpu_vs_line"] is not None else f"{'':10}"
                 print(f"{name:<11} {row['faces']:>7} {size:>5} {st:<7} {m:<14} {ms:8.1f} {row['fps']:7.1f} "
-                      f"{row['ratio']:8.2f} {vs}")
+                      f"{row['ratio']:8.2f} {vs} {cpu[key]:7.1f} {cvs}")
             sys.stdout.flush()
     print(f"# load after: {load_average()}")
     # targets
@@ -152,8 +178,11 @@ def main(argv=None):
             vs = [r_["vs_line"] for r_ in rows if r_["size"] == 512 and r_["style"] == st
                   and r_["faces"] >= 90_000 and r_["vs_line"] is not None]
             if vs:
+                cvs = [r_["cpu_vs_line"] for r_ in rows if r_["size"] == 512 and r_["style"] == st
+                       and r_["faces"] >= 90_000 and r_["cpu_vs_line"] is not None]
                 print(f"target a {st} frame <= 1.5x a line frame (512², >= 100K faces): worst {max(vs):.2f}x "
-                      f"{'OK' if max(vs) <= 1.5 else 'MISSED'}")
+                      f"{'OK' if max(vs) <= 1.5 else 'MISSED'} (median over modes {statistics.median(vs):.2f}x; "
+                      f"CPU time: worst {max(cvs):.2f}x, median {statistics.median(cvs):.2f}x)")
     if a.json:
         with open(a.json, "w") as fh:
             json.dump(rows, fh, indent=1)

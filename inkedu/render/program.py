@@ -470,10 +470,14 @@ def object_bounds(attrs: MeshAttributes, frame: FrameState, width: int, height: 
         hi = np.array([p[r].max(axis=0) for r in runs])
         sel = np.array([[0, 0, 0], [0, 0, 1], [0, 1, 0], [0, 1, 1], [1, 0, 0], [1, 0, 1], [1, 1, 0], [1, 1, 1]])
         box = np.where(sel[None, :, :] == 0, lo[:, None, :], hi[:, None, :]).reshape(-1, 3)
+        box = np.column_stack([attrs.space.point(box), np.ones(len(box))])  # model space, homogeneous
         attrs._aux["boxes"] = box
-    mats = frame.matrices(width, height)
-    pts = np.column_stack([attrs.space.point(box), np.ones(len(box))])
-    clip = pts @ (mats["P"] @ mats["V"]).T
+    c = frame.camera
+    pose = np.asarray(c.pose, dtype=np.float64)
+    view = np.eye(4)
+    view[:3, :3] = pose[:3, :3].T  # a camera pose is rigid: its inverse is the transpose
+    view[:3, 3] = -pose[:3, :3].T @ pose[:3, 3]
+    clip = box @ (projection_matrix(c.yfov, c.znear, c.zfar, width / height) @ view).T
     if np.any(clip[:, 3] <= 1e-9 * max(1.0, float(np.abs(clip[:, 3]).max()))):
         return None
     ndc = clip[:, :2] / clip[:, 3:4]
