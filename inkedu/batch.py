@@ -97,7 +97,7 @@ __all__ = [
 
 #: The manifest's columns, in order (one row per image).
 MANIFEST_COLUMNS = ("mesh", "hash", "faces", "style", "mode", "azimuth", "elevation", "distance",
-                    "size", "image", "seconds", "status", "error")
+                    "up", "size", "image", "seconds", "status", "error")
 
 #: Default view (azimuth, elevation) in degrees, as ``inkedu render``.
 DEFAULT_VIEW = (30.0, 20.0)
@@ -131,6 +131,9 @@ class ManifestRow:
         Degrees.
     distance : float or None
         Camera distance; None: framed to the whole mesh (the default).
+    up : str
+        The model's up axis the views are about (``"y"``, ``"z"``, ... or
+        ``"X,Y,Z"``; see :func:`inkedu.camera.up_frame`).
     size : str
         ``"N"`` for N x N pixels, or ``"WxH"``.
     image : str
@@ -157,6 +160,7 @@ class ManifestRow:
     seconds: float | None
     status: str
     error: str = ""
+    up: str = "y"
 
     def as_dict(self) -> dict:
         """The row as a ``{column: value}`` dict (columns of :data:`MANIFEST_COLUMNS`)."""
@@ -164,7 +168,7 @@ class ManifestRow:
 
     def _params(self) -> tuple:
         return (self.mesh, self.hash, self.style, self.mode, self.azimuth, self.elevation,
-                self.distance, self.size)
+                self.distance, self.up, self.size)
 
 
 class BatchResult(list):
@@ -300,6 +304,20 @@ def _check_modes(modes) -> list[str]:
     if isinstance(modes, str) and modes.strip().lower() == "all":
         return list(NAMES)
     return _check_list(modes, "mode", NAMES, ("radial",))
+
+
+def _up_text(up) -> str:
+    """The manifest's text for an up axis (checked): ``"y"``, ``"-z"``, or ``"X,Y,Z"``."""
+    from .camera import up_frame
+
+    up_frame(up)  # ParameterError when it is no axis
+    if isinstance(up, str):
+        return up.strip().lower().lstrip("+")
+    return ",".join(_num(float(x)) for x in up)
+
+
+def _up_value(text: str):
+    return text if not any(c.isdigit() for c in text) else tuple(float(x) for x in text.split(","))
 
 
 def _check_views(views) -> list[tuple]:
@@ -523,7 +541,7 @@ def _parse_row(d: dict, where) -> ManifestRow:
             style=str(d["style"]), mode=str(d["mode"]), azimuth=float(d["azimuth"]),
             elevation=float(d["elevation"]), distance=opt_float(d["distance"]),
             size=str(d["size"]), image=str(d["image"]), seconds=opt_float(d["seconds"]),
-            status=str(d["status"]), error=str(d.get("error") or ""))
+            status=str(d["status"]), error=str(d.get("error") or ""), up=str(d.get("up") or "y"))
     except (KeyError, TypeError, ValueError) as exc:
         raise InkeduError(f"{where} is not an inkedu batch manifest ({type(exc).__name__}: {exc}); "
                           "move it away, or rerun with --force to start a new one") from None
@@ -631,7 +649,8 @@ def _error_text(exc: BaseException) -> str:
 def _row(job, img, **kw) -> dict:
     d = dict(mesh=job["source"], hash=job["hash"], faces=None, style=img["style"], mode=img["mode"],
              azimuth=img["azimuth"], elevation=img["elevation"], distance=img["distance"],
-             size=_size_text(job["size"]), image=img["image"], seconds=None, status="failed", error="")
+             size=_size_text(job["size"]), image=img["image"], seconds=None, status="failed", error="",
+             up=job["up"])
     d.update(kw)
     return d
 
@@ -673,8 +692,9 @@ def _render_mesh_job(job: dict) -> list[dict]:
             () if img["distance"] is None else (img["distance"],))
         try:
             cam = cameras.get(view)
-            if cam is None:
-                cam = cameras[view] = figures.camera_for(mesh, view)
+            if cam is None:  # framed as `inkedu render` frames it
+                w, h = job["size"]
+                cam = cameras[view] = figures.camera_for(mesh, view, aspect=w / h, up=_up_value(job["up"]))
             pixels = _render_image(renderer, mesh, img["mode"], cam, img["style"])
             path = out / img["image"]
             path.parent.mkdir(parents=True, exist_ok=True)
@@ -870,7 +890,7 @@ def _matches(old: ManifestRow | None, new: ManifestRow, out: Path) -> bool:
 
 
 def render_collection(inputs, out, *, modes=("radial",), styles=("line",), views=None, size=512,
-                      workers=None, scheduler=None, client=None, force=False, progress=None,
+                      up="y", workers=None, scheduler=None, client=None, force=False, progress=None,
                       manifest="auto") -> BatchResult:
     """Render meshes x views x modes x styles to PNG files, in parallel, resumably.
 
@@ -892,6 +912,9 @@ def render_collection(inputs, out, *, modes=("radial",), styles=("line",), views
         (30, 20).  Degrees.
     size : int or (width, height)
         Image size in pixels.
+    up : str or (3,) float
+        The meshes' up axis (``"y"``, ``"z"``, ...; :func:`inkedu.camera.up_frame`).
+        Each image is framed as ``inkedu render`` frames it (tightly).
     workers : int, optional
         Worker processes of the local cluster (default: one per core).
         Only without ``scheduler`` and ``client``.
@@ -934,6 +957,7 @@ def render_collection(inputs, out, *, modes=("radial",), styles=("line",), views
     styles = _check_styles(styles)
     views = _check_views(views)
     wh = _check_size(size)
+    up_text = _up_text(up)
     fmt = _manifest_format(manifest)
     if client is not None and scheduler is not None:
         raise ParameterError("give either a client or a scheduler address, not both")
@@ -980,7 +1004,7 @@ def render_collection(inputs, out, *, modes=("radial",), styles=("line",), views
                 for view in views:
                     dist = view[2] if len(view) > 2 else None
                     row = ManifestRow(mesh=source, hash=digest, faces=None, style=style, mode=mode,
-                                      azimuth=view[0], elevation=view[1], distance=dist,
+                                      azimuth=view[0], elevation=view[1], distance=dist, up=up_text,
                                       size=_size_text(wh),
                                       image=f"{folders[source]}/{image_name(style, mode, view)}",
                                       seconds=None, status="failed", error=err)
@@ -997,7 +1021,7 @@ def render_collection(inputs, out, *, modes=("radial",), styles=("line",), views
                                            elevation=row.elevation, distance=dist, image=row.image))
         if images:
             jobs.append(dict(run=run, job=len(jobs), source=source, hash=digest, outdir=os.fspath(out),
-                             size=wh, images=images, bytes=_source_size(source)))
+                             size=wh, up=up_text, images=images, bytes=_source_size(source)))
     jobs.sort(key=lambda j: -j["bytes"])  # biggest first: better balance at the end
 
     state = {"rendered": 0, "failed": failed_now, "dirty": failed_now > 0, "last": time.monotonic(),

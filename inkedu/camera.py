@@ -37,7 +37,7 @@ from ._scale import safe_norm
 from .errors import MeshError, ParameterError
 
 __all__ = ["DEFAULT_YFOV", "MAX_DISTANCE_RATIO", "Camera", "as_camera", "bounding_sphere", "look_at",
-           "orbit"]
+           "orbit", "frame", "up_frame", "FRAME_FILL"]
 
 #: Default vertical field of view, radians (30 degrees).
 DEFAULT_YFOV = math.radians(30.0)
@@ -229,8 +229,54 @@ def look_at(eye, target, up=(0.0, 1.0, 0.0), yfov: float = DEFAULT_YFOV,
     return Camera(eye, target, up, yfov, znear, zfar)
 
 
+def up_frame(up="y") -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The orbit's axes for an up direction: ``(up, front, right)``, orthonormal.
+
+    Parameters
+    ----------
+    up : {"y", "z", "x", "-y", "-z", "-x"} or (3,) float
+        The model's up axis.  ``"y"`` (the default, glTF/OBJ convention):
+        azimuth 0 looks from +z; ``"z"`` (scans, CAD, Blender): azimuth 0
+        looks from −y (the front view); a vector: from the +z axis made
+        perpendicular to it (or +x where that fails).
+
+    Returns
+    -------
+    up, front, right : (3,) float
+        Azimuth 0 puts the camera on ``front``, 90 on ``right``
+        (``right = up × front``).
+
+    Examples
+    --------
+    >>> [a.tolist() for a in up_frame("z")]
+    [[0.0, 0.0, 1.0], [0.0, -1.0, 0.0], [1.0, 0.0, 0.0]]
+    """
+    named = {"y": ((0.0, 1.0, 0.0), (0.0, 0.0, 1.0)), "-y": ((0.0, -1.0, 0.0), (0.0, 0.0, -1.0)),
+             "z": ((0.0, 0.0, 1.0), (0.0, -1.0, 0.0)), "-z": ((0.0, 0.0, -1.0), (0.0, 1.0, 0.0)),
+             "x": ((1.0, 0.0, 0.0), (0.0, 0.0, 1.0)), "-x": ((-1.0, 0.0, 0.0), (0.0, 0.0, -1.0))}
+    if isinstance(up, str):
+        key = up.strip().lower().lstrip("+")
+        if key not in named:
+            raise ParameterError(f"up must be one of {', '.join(named)} or 3 numbers, got {up!r}")
+        u, f = (np.array(a) for a in named[key])
+    else:
+        u = _vec3(up, "up")
+        n = safe_norm(u)
+        if not n > 0.0:
+            raise ParameterError("up must not be the zero vector")
+        u = u / n
+        f = None
+        for axis in ((0.0, 0.0, 1.0), (1.0, 0.0, 0.0)):
+            cand = np.array(axis) - np.dot(axis, u) * u
+            if safe_norm(cand) > 1e-6:
+                f = cand / safe_norm(cand)
+                break
+    r = np.cross(u, f)
+    return u, f, r
+
+
 def orbit(mesh, azimuth: float = 0.0, elevation: float = 0.0, distance: float | None = None,
-          yfov: float = DEFAULT_YFOV, margin: float = 1.05) -> Camera:
+          yfov: float = DEFAULT_YFOV, margin: float = 1.05, up="y", aspect: float = 1.0) -> Camera:
     """A camera on a sphere around ``mesh``, looking at its centre.
 
     Parameters
@@ -238,17 +284,25 @@ def orbit(mesh, azimuth: float = 0.0, elevation: float = 0.0, distance: float | 
     mesh : trimesh.Trimesh, (V, F) tuple or (n, 3) vertex array
         What to frame (its bounding sphere, see :func:`bounding_sphere`).
     azimuth : float
-        Degrees about the y (up) axis; 0 puts the camera on +z looking toward
-        −z, 90 on +x.
+        Degrees about the up axis; with ``up="y"`` 0 puts the camera on +z
+        looking toward −z, 90 on +x (see :func:`up_frame` for other axes).
     elevation : float
-        Degrees above the x–z plane (90 looks straight down).
+        Degrees above the plane perpendicular to ``up`` (90 looks straight down).
     distance : float, optional
         Distance from the centre. Default: the bounding sphere just fits the
-        vertical field of view, times ``margin``.
+        field of view (the vertical one; the horizontal one of a panel taller
+        than wide, see ``aspect``), times ``margin``.
     yfov : float
         Vertical field of view in radians.
     margin : float
         Extra room around the bounding sphere when ``distance`` is None.
+    up : str or (3,) float
+        The model's up axis: ``"y"`` (default), ``"z"`` (scans and CAD models
+        are often Z-up), ``"x"``, a negative axis, or a vector
+        (:func:`up_frame`).  The image's vertical follows it.
+    aspect : float
+        Width / height of the panel; below 1 the sphere must fit the narrower
+        horizontal field of view.
 
     Returns
     -------
@@ -260,6 +314,9 @@ def orbit(mesh, azimuth: float = 0.0, elevation: float = 0.0, distance: float | 
     >>> import numpy as np
     >>> cam = orbit(np.array([[-1., -1, -1], [1, 1, 1]]))
     >>> bool(cam.position[2] > 0)
+    True
+    >>> cam = orbit(np.array([[-1., -1, -1], [1, 1, 1]]), up="z")   # Z-up: the front view is from -y
+    >>> bool(cam.position[1] < 0) and cam.up.tolist() == [0.0, 0.0, 1.0]
     True
     """
     center, radius = bounding_sphere(mesh)
@@ -280,7 +337,14 @@ def orbit(mesh, azimuth: float = 0.0, elevation: float = 0.0, distance: float | 
     if distance is None:
         if not (math.isfinite(margin_f) and margin_f > 0.0):
             raise ParameterError(f"margin must be a positive number, got {margin!r}")
-        distance = margin_f * radius / math.sin(0.5 * yfov_f)
+        try:
+            aspect_f = float(aspect)
+        except (TypeError, ValueError) as exc:
+            raise ParameterError(f"aspect (width / height) is a number, got {aspect!r}") from exc
+        if not (math.isfinite(aspect_f) and aspect_f > 0.0):
+            raise ParameterError(f"aspect (width / height) must be positive, got {aspect!r}")
+        half = 0.5 * yfov_f if aspect_f >= 1.0 else math.atan(aspect_f * math.tan(0.5 * yfov_f))
+        distance = margin_f * radius / math.sin(half)
     try:
         distance = float(distance)
     except (TypeError, ValueError) as exc:
@@ -292,13 +356,97 @@ def orbit(mesh, azimuth: float = 0.0, elevation: float = 0.0, distance: float | 
             f"distance {distance:.3g} is {distance / radius:.3g} times the mesh's radius "
             f"({radius:.3g}): the mesh would be far smaller than a pixel. Give a distance "
             f"below {MAX_DISTANCE_RATIO:g} radii, or leave it out to frame the whole mesh")
-    direction = np.array([math.cos(el) * math.sin(az), math.sin(el), math.cos(el) * math.cos(az)])
+    u, f, r = up_frame(up)
+    ce, se, ca, sa = math.cos(el), math.sin(el), math.cos(az), math.sin(az)
+    direction = (ce * sa) * r + se * u + (ce * ca) * f
     position = center + distance * direction
-    up = np.array([0.0, 1.0, 0.0])
-    if abs(direction[1]) > 0.999:  # looking straight down/up: use -z/+z as up
-        up = np.array([-math.sin(az), 0.0, -math.cos(az)]) * np.sign(direction[1])
+    cam_up = u
+    if abs(float(np.dot(direction, u))) > 0.999:  # looking straight down/up: the front is up
+        cam_up = -(sa * r + ca * f) * np.sign(float(np.dot(direction, u)))
     znear, zfar = _clip_for(position, center, radius)
-    return Camera(position, center, up, yfov_f, znear, zfar)
+    return Camera(position, center, cam_up, yfov_f, znear, zfar)
+
+
+#: How much of the panel a still's object spans in its tighter direction (:func:`frame`).
+FRAME_FILL = 0.86
+
+
+def frame(mesh, azimuth: float = 0.0, elevation: float = 0.0, *, aspect: float = 1.0,
+          fill: float = FRAME_FILL, yfov: float = DEFAULT_YFOV, up="y") -> Camera:
+    """A camera from the :func:`orbit` direction that frames the mesh tightly.
+
+    :func:`orbit` fits the bounding sphere, so the object fills about 60 % of
+    the panel (and every azimuth of a turntable fits).  For a still, the
+    camera is moved along the same viewing direction and sideways until the
+    mesh's projection is centred and spans ``fill`` of the panel in its
+    tighter direction (the other direction fits within ``fill``).
+
+    Parameters
+    ----------
+    mesh : trimesh.Trimesh, (V, F) tuple or (n, 3) vertex array
+    azimuth, elevation : float
+        Degrees, as for :func:`orbit`.
+    aspect : float
+        Panel width / height.
+    fill : float in (0, 1)
+        Fraction of the panel the projection spans in its tighter direction.
+    yfov : float
+        Vertical field of view, radians.
+    up : str or (3,) float
+        As for :func:`orbit`.
+
+    Returns
+    -------
+    Camera
+
+    Examples
+    --------
+    >>> import numpy as np, trimesh
+    >>> box = trimesh.creation.box((4.0, 1.0, 1.0))
+    >>> cam = frame(box, 0, 0, aspect=1.0)            # a long box seen from the front
+    >>> wide = orbit(box, 0, 0)
+    >>> bool(np.linalg.norm(cam.position - cam.target) < np.linalg.norm(wide.position - wide.target))
+    True
+    """
+    try:
+        aspect = float(aspect)
+        fill = float(fill)
+    except (TypeError, ValueError) as exc:
+        raise ParameterError(f"aspect and fill are numbers, got {aspect!r}, {fill!r}") from exc
+    if not (math.isfinite(aspect) and aspect > 0):
+        raise ParameterError(f"aspect (width / height) must be positive, got {aspect!r}")
+    if not (0.0 < fill < 1.0):
+        raise ParameterError(f"fill is a fraction of the panel in (0, 1), got {fill!r}")
+    base = orbit(mesh, azimuth, elevation, yfov=yfov, up=up, aspect=aspect)
+    center, radius = bounding_sphere(mesh)
+    v = _vertices_of(mesh)
+    if len(v) > 400_000:  # a fixed stride: the silhouette's extremes move by far less than a pixel
+        v = v[:: -(-len(v) // 400_000)]
+    pose = base.pose
+    right, cup, back = pose[:3, 0], pose[:3, 1], pose[:3, 2]
+    ty = math.tan(0.5 * base.yfov)
+    tx = ty * aspect
+    # coordinates relative to the centre, in units of the radius (scale-free)
+    q = (v - center) / radius
+    x, y, z = q @ right, q @ cup, q @ back  # z toward the camera
+    off = np.zeros(2)  # sideways offset of the camera (radius units)
+    dist = float(np.linalg.norm(base.position - center)) / radius
+    for _ in range(6):
+        xs, ys = x - off[0], y - off[1]
+        # smallest distance that keeps every point inside +-fill (depth = dist - z)
+        need = np.maximum(np.abs(xs) / (fill * tx), np.abs(ys) / (fill * ty)) + z
+        dist = max(float(need.max()), float(z.max()) + 1e-3)
+        depth = dist - z
+        nx, ny = xs / (depth * tx), ys / (depth * ty)
+        cx, cy = 0.5 * (nx.max() + nx.min()), 0.5 * (ny.max() + ny.min())
+        if abs(cx) < 1e-4 and abs(cy) < 1e-4:
+            break
+        zc = dist - float(np.median(z))
+        off += (cx * zc * tx, cy * zc * ty)
+    target = center + radius * (off[0] * right + off[1] * cup)
+    position = target + radius * dist * back
+    znear, zfar = _clip_for(position, center, radius)
+    return Camera(position, target, base.up, base.yfov, znear, zfar)
 
 
 def as_camera(camera, mesh=None) -> Camera:

@@ -190,6 +190,22 @@ def _name_list(text: str) -> list[str]:
     return items
 
 
+def _up(text: str):
+    """``--up``: an axis name (y, z, x, -y, -z, -x) or X,Y,Z."""
+    from .camera import up_frame
+
+    t = text.strip().lower()
+    value = t if not any(c.isdigit() for c in t) else tuple(p for p in t.replace(";", ",").split(","))
+    try:
+        if isinstance(value, tuple):
+            value = tuple(float(p) for p in value)
+        up_frame(value)
+    except (ValueError, ParameterError):
+        raise argparse.ArgumentTypeError(
+            f"--up is y, z, x (or -y, -z, -x) or three numbers X,Y,Z; got {text!r}") from None
+    return value
+
+
 def _view(text: str):
     parts = [p for p in text.replace(";", ",").split(",") if p.strip()]
     try:
@@ -292,6 +308,13 @@ def _orbit_args(p, *, azimuth=True):
                    help="camera elevation, degrees (default: 20)")
     p.add_argument("--distance", type=_float("--distance", positive=True), default=None,
                    metavar="D", help="camera distance (default: frame the whole mesh)")
+    _up_arg(p)
+
+
+def _up_arg(p):
+    p.add_argument("--up", type=_up, default="y", metavar="AXIS",
+                   help="the model's up axis: y (default), z (most scans and CAD models), x, "
+                        "-y, -z, -x, or X,Y,Z")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -327,6 +350,7 @@ def build_parser() -> argparse.ArgumentParser:
     _look(p, single_mode=False, size_default=384)
     p.add_argument("--view", type=_view, action="append", default=None, metavar="AZ,EL[,D]",
                    help="a camera view, repeatable: one row per view (default: 30,20)")
+    _up_arg(p)
     p.add_argument("--title", default=None, help="a title line above the grid")
     p.add_argument("--dpi", type=_float("--dpi", positive=True), default=None,
                    help="dots per inch (default: 100, one image pixel per figure pixel)")
@@ -430,6 +454,7 @@ def _batch_parser(sub):
                    help="worker processes of the local cluster (default: one per core)")
     w.add_argument("--scheduler", default=None, metavar="ADDRESS",
                    help="use the running dask cluster at ADDRESS (tcp://host:port)")
+    _up_arg(p)
     p.add_argument("--manifest", choices=("auto", "csv", "parquet"), default="auto",
                    help="manifest format (default: parquet when pyarrow is installed, else csv)")
     p.add_argument("-f", "--force", action="store_true",
@@ -535,7 +560,7 @@ def _cmd_render(args) -> int:
     img, _ms = figures.still(mesh, args.mode, (args.azimuth, args.elevation, args.distance)
                              if args.distance else (args.azimuth, args.elevation),
                              size=args.size, style=style, supersample=args.supersample,
-                             antialias=args.antialias, warmup=False)
+                             antialias=args.antialias, warmup=False, up=args.up)
     _prepare_output(out)
     figures.save_image(img, out)
     return _done(out)
@@ -555,7 +580,7 @@ def _cmd_compare(args) -> int:
     out = _check_output(args.output, figures.FIGURE_FORMATS, args.force, "a figure")
     fig = figures.compare(args.mesh, modes=args.modes, views=args.view, style=_style(args), size=args.size,
                           supersample=args.supersample, antialias=args.antialias, title=args.title,
-                          progress=_progress(args))
+                          progress=_progress(args), up=args.up)
     return _save_figure(fig, out, args.dpi)
 
 
@@ -567,7 +592,7 @@ def _cmd_breakdown(args) -> int:
         raise ParameterError(f"mode {args.mode} has a single pass; use one of {', '.join(_modes.CURVATURE_NAMES)}")
     view = (args.azimuth, args.elevation) + ((args.distance,) if args.distance else ())
     fig = figures.breakdown(args.mesh, args.mode, view, _style(args), args.size,
-                            supersample=args.supersample, antialias=args.antialias)
+                            supersample=args.supersample, antialias=args.antialias, up=args.up)
     return _save_figure(fig, out, args.dpi)
 
 
@@ -578,7 +603,7 @@ def _cmd_ramps(args) -> int:
     view = (args.azimuth, args.elevation) + ((args.distance,) if args.distance else ())
     fig = figures.ramp_gallery(args.mesh, None, args.mode, view, args.size,
                                supersample=args.supersample, antialias=args.antialias,
-                               progress=_progress(args))
+                               progress=_progress(args), up=args.up)
     return _save_figure(fig, out, args.dpi)
 
 
@@ -592,7 +617,7 @@ def _cmd_turntable(args) -> int:
     frames = figures.turntable_frames(mesh, args.mode, args.frames, size=args.size,
                                       elevation=args.elevation, start_azimuth=args.start_azimuth,
                                       distance=args.distance, style=style, supersample=args.supersample,
-                                      antialias=args.antialias, progress=not args.quiet)
+                                      antialias=args.antialias, progress=not args.quiet, up=args.up)
     _prepare_output(out)
     try:  # atomic: a temporary file beside ``out``, removed on any failure or signal
         figures.write_animation(out, frames, args.fps)
@@ -619,7 +644,7 @@ def _cmd_batch(args) -> int:
 
     result = batch.render_collection(
         args.inputs, args.output, modes=args.modes, styles=args.styles,
-        views=args.views if args.views is not None else args.view, size=args.size,
+        views=args.views if args.views is not None else args.view, size=args.size, up=args.up,
         workers=args.workers, scheduler=args.scheduler, force=args.force,
         progress=_progress(args), manifest=args.manifest)
     for line in result.summary().splitlines():

@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import ParameterError
-from ._common import ANIMATION_FORMATS, DEFAULT_VIEW, as_uint8_image, check_count, check_modes, progress_bar
+from ._common import ANIMATION_FORMATS, DEFAULT_VIEW, as_uint8_image, check_count, check_modes, check_size, progress_bar
 from ._sources import resolve_mesh
 from ._stills import StillRenderer
 
@@ -39,7 +39,7 @@ def _require_ffmpeg():
 
 def turntable_frames(mesh, mode="mean", frames=72, *, size=512, elevation=DEFAULT_VIEW[1],
                      start_azimuth=0.0, distance=None, style=None, supersample=1, antialias=True,
-                     progress=None, **overrides):
+                     progress=None, up="y", **overrides):
     """Yield the frames of a full turn about the vertical axis.
 
     Parameters
@@ -53,7 +53,10 @@ def turntable_frames(mesh, mode="mean", frames=72, *, size=512, elevation=DEFAUL
     elevation, start_azimuth : float
         Degrees.
     distance : float, optional
-        Camera distance; default: the orbit's framing.
+        Camera distance; default: the orbit's framing (the bounding sphere fits
+        at every azimuth, so the object does not jump).
+    up : str or (3,) float
+        The axis the turn is about (``"y"``, ``"z"``, ...; :func:`inkedu.camera.up_frame`).
     style, supersample, antialias, **overrides
         As in :func:`compare`.
     progress : bool, optional
@@ -69,12 +72,14 @@ def turntable_frames(mesh, mode="mean", frames=72, *, size=512, elevation=DEFAUL
     mode = check_modes([mode])[0]
     frames = check_count(frames, "frames", maximum=10_000)
     m, _ = resolve_mesh(mesh)
+    w, h = check_size(size)
     bar = progress_bar(frames, "turntable", True if progress is None else progress, unit="frame")
     try:
         with StillRenderer(size, supersample, antialias) as sr:
             for i in range(frames):
                 az = float(start_azimuth) + 360.0 * i / frames
-                cam = orbit(m, azimuth=az, elevation=float(elevation), distance=distance)
+                cam = orbit(m, azimuth=az, elevation=float(elevation), distance=distance, up=up,
+                            aspect=w / h)
                 img, _ = sr.render(m, mode, cam, style, **overrides)
                 bar.update(1)
                 yield img
@@ -174,7 +179,7 @@ def write_animation(path, frames: Iterable, fps: float = 24.0) -> int:
 
 def turntable(mesh, path, mode="mean", frames=72, *, fps=24.0, size=512, elevation=DEFAULT_VIEW[1],
               start_azimuth=0.0, distance=None, style=None, supersample=1, antialias=True,
-              progress=None, **overrides) -> Path:
+              progress=None, up="y", **overrides) -> Path:
     """Render a full turn of ``mesh`` and write it as GIF or MP4.
 
     Parameters
@@ -187,7 +192,7 @@ def turntable(mesh, path, mode="mean", frames=72, *, fps=24.0, size=512, elevati
     frames : int
         Frames for one full turn.
     fps : float
-    size, elevation, start_azimuth, distance, style, supersample, antialias, progress, **overrides
+    size, elevation, start_azimuth, distance, style, supersample, antialias, progress, up, **overrides
         See :func:`turntable_frames`.
 
     Returns
@@ -207,7 +212,7 @@ def turntable(mesh, path, mode="mean", frames=72, *, fps=24.0, size=512, elevati
     gen = turntable_frames(mesh, mode, frames, size=size, elevation=elevation,
                            start_azimuth=start_azimuth, distance=distance, style=style,
                            supersample=supersample, antialias=antialias, progress=progress,
-                           **overrides)
+                           up=up, **overrides)
     write_animation(path, gen, fps)
     return Path(path)
 

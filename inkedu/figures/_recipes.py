@@ -16,7 +16,7 @@ from ._stills import StillRenderer, warmup_modes
 
 def compare(meshes, modes=None, views=None, style=None,
             size=384, *, supersample=1, antialias=True, title=None, dpi=DEFAULT_DPI,
-            progress=None, warmup=True, **overrides):
+            progress=None, warmup=True, up="y", **overrides):
     """The same mesh(es) in several modes side by side (the paper's Figs. 9, 10).
 
     Parameters
@@ -49,6 +49,9 @@ def compare(meshes, modes=None, views=None, style=None,
     warmup : bool
         Render each mesh once untimed first, so captions show steady-state
         frame times.
+    up : str or (3,) float
+        The meshes' up axis (``"y"``, ``"z"``, ...; :func:`inkedu.camera.up_frame`).
+        Every panel frames its object tightly (:func:`inkedu.camera.frame`).
     **overrides
         :class:`~inkedu.InkStyle` fields to change (e.g. ``ramp1=InkRamp(...)``).
 
@@ -75,7 +78,7 @@ def compare(meshes, modes=None, views=None, style=None,
     >>> save(fig, "fig9.png")                                              # doctest: +SKIP
     """
     modes = check_modes(_modes.CURVATURE_NAMES if modes is None else modes)
-    check_size(size)
+    w, h = check_size(size)
     InkStyle.coerce(style).replace(**overrides)  # refuse a bad style before loading anything
     views = [None] if views is None else list(views)
     if not views:
@@ -83,7 +86,7 @@ def compare(meshes, modes=None, views=None, style=None,
     resolved = resolve_meshes(meshes, progress=progress)
     rows = [(mesh, label, view) for mesh, label in resolved for view in views]
     for mesh, _, view in rows[: len(views)]:
-        camera_for(mesh, view)  # validate views before rendering anything
+        camera_for(mesh, view, aspect=w / h, up=up)  # validate views before rendering anything
     many_views = len(views) > 1
     images, caps, labels = [], [], []
     total = len(rows) * len(modes)
@@ -92,7 +95,7 @@ def compare(meshes, modes=None, views=None, style=None,
         with StillRenderer(size, supersample, antialias) as sr:
             warmed = set()
             for mesh, label, view in rows:
-                cam = camera_for(mesh, view)
+                cam = camera_for(mesh, view, aspect=w / h, up=up)
                 if warmup and id(mesh) not in warmed:
                     for wmode in warmup_modes(modes):
                         sr.render(mesh, wmode, cam, style, **overrides)
@@ -115,7 +118,7 @@ def compare(meshes, modes=None, views=None, style=None,
 
 
 def breakdown(mesh, mode="radial", view=None, style=None, size=384, *, supersample=1,
-              antialias=True, title=None, dpi=DEFAULT_DPI, warmup=True, **overrides):
+              antialias=True, title=None, dpi=DEFAULT_DPI, warmup=True, up="y", **overrides):
     """Pass 1, pass 2 and the combined image of one mode, side by side.
 
     Pass 1 maps ``n·v`` into the ink ramp and draws silhouettes (paper §2.1,
@@ -128,7 +131,7 @@ def breakdown(mesh, mode="radial", view=None, style=None, size=384, *, supersamp
         See :func:`resolve_mesh`.
     mode : str
         A two-pass mode: ``radial``, ``mean``, ``gaussian``, ``max``, ``min``.
-    view, style, size, supersample, antialias, title, dpi, warmup, **overrides
+    view, style, size, supersample, antialias, title, dpi, warmup, up, **overrides
         As in :func:`compare`.
 
     Returns
@@ -143,7 +146,8 @@ def breakdown(mesh, mode="radial", view=None, style=None, size=384, *, supersamp
     if "passes" in overrides:
         raise ParameterError("breakdown() sets passes itself; do not pass it")
     m, label = resolve_mesh(mesh)
-    cam = camera_for(m, view)
+    w, h = check_size(size)
+    cam = camera_for(m, view, aspect=w / h, up=up)
     imgs, caps = [], []
     with StillRenderer(size, supersample, antialias) as sr:
         if warmup:  # each variant once, so no caption pays for one-off work
@@ -196,7 +200,7 @@ def _ramp_image(ramp) -> np.ndarray:
 
 def ramp_gallery(mesh="vase", ramps=None, mode="mean", view=None, size=256, *, both_passes=True,
                  style=None, supersample=1, antialias=True, title=None, dpi=DEFAULT_DPI, progress=None,
-                 warmup=True, **overrides):
+                 warmup=True, up="y", **overrides):
     """Ramps next to the images they give: one row per ramp, texture then image.
 
     Parameters
@@ -214,7 +218,7 @@ def ramp_gallery(mesh="vase", ramps=None, mode="mean", view=None, size=256, *, b
         Use the ramp for pass 2 too (``ramp2=``), so the whole image follows
         the texture shown. False: pass 2 keeps the style's own ramp and only
         the silhouettes change.
-    style, view, size, supersample, antialias, title, dpi, progress, warmup, **overrides
+    style, view, size, supersample, antialias, title, dpi, progress, warmup, up, **overrides
         As in :func:`compare`; each ramp is set as the style's ``ramp1``.
 
     Returns
@@ -246,7 +250,8 @@ def ramp_gallery(mesh="vase", ramps=None, mode="mean", view=None, size=256, *, b
         raise ParameterError("give at least one ramp")
     textures = {name: _ramp_image(r) for name, r in ramps.items()}
     m, label = resolve_mesh(mesh)
-    cam = camera_for(m, view)
+    w, h = check_size(size)
+    cam = camera_for(m, view, aspect=w / h, up=up)
     tex_row, tex_caps, img_row, img_caps = [], [], [], []
     bar = progress_bar(len(ramps), "ramps", progress if progress is not None else len(ramps) > 8)
     try:

@@ -114,7 +114,7 @@ def resolve_meshes(meshes, *, progress=None) -> list[tuple[Any, str]]:
     return out
 
 
-def camera_for(mesh, view=None):
+def camera_for(mesh, view=None, *, aspect: float = 1.0, up="y", fit: str = "tight"):
     """A camera for ``mesh`` from a view spec.
 
     Parameters
@@ -124,13 +124,25 @@ def camera_for(mesh, view=None):
         Degrees; a dict holds ``azimuth``, ``elevation`` and optionally
         ``distance``; a :class:`inkedu.camera.Camera` is used as is.
         ``None`` means :data:`DEFAULT_VIEW`.
+    aspect : float
+        Panel width / height (for the tight fit).
+    up : str or (3,) float
+        The model's up axis (:func:`inkedu.camera.up_frame`): ``"y"``, ``"z"``, ...
+    fit : {"tight", "sphere"}
+        ``"tight"`` (stills): the object spans :data:`inkedu.camera.FRAME_FILL`
+        of the panel in its tighter direction (:func:`inkedu.camera.frame`);
+        ``"sphere"`` (turntables): the bounding sphere fits, for every azimuth
+        (:func:`inkedu.camera.orbit`).  A view with a distance is an orbit at
+        that distance either way.
 
     Returns
     -------
     inkedu.camera.Camera
     """
-    from ..camera import orbit
+    from ..camera import frame, orbit
 
+    if fit not in ("tight", "sphere"):
+        raise ParameterError(f"fit must be 'tight' or 'sphere', got {fit!r}")
     if view is None:
         view = DEFAULT_VIEW
     if hasattr(view, "pose") and hasattr(view, "position"):
@@ -139,7 +151,8 @@ def camera_for(mesh, view=None):
         unknown = set(view) - {"azimuth", "elevation", "distance"}
         if unknown:
             raise ParameterError(f"a view dict takes azimuth, elevation, distance; got {sorted(unknown)}")
-        return orbit(mesh, **view)
+        view = (view.get("azimuth", 0.0), view.get("elevation", 0.0)) + (
+            (view["distance"],) if view.get("distance") is not None else ())
     try:
         vals = [float(v) for v in view]
     except (TypeError, ValueError):
@@ -151,8 +164,10 @@ def camera_for(mesh, view=None):
     if len(vals) == 3:
         if vals[2] <= 0:
             raise ParameterError(f"the view distance must be positive, got {vals[2]}")
-        return orbit(mesh, azimuth=vals[0], elevation=vals[1], distance=vals[2])
-    return orbit(mesh, azimuth=vals[0], elevation=vals[1])
+        return orbit(mesh, azimuth=vals[0], elevation=vals[1], distance=vals[2], up=up)
+    if fit == "sphere":
+        return orbit(mesh, azimuth=vals[0], elevation=vals[1], up=up, aspect=aspect)
+    return frame(mesh, vals[0], vals[1], aspect=aspect, up=up)
 
 
 def view_label(view) -> str:

@@ -71,7 +71,7 @@ class StillRenderer:
 
 
 def still(mesh, mode="radial", view=None, *, size=512, style=None, supersample=1, antialias=True,
-          warmup=True, **overrides):
+          warmup=True, up="y", **overrides):
     """Render one antialiased still.
 
     Parameters
@@ -80,7 +80,8 @@ def still(mesh, mode="radial", view=None, *, size=512, style=None, supersample=1
     mode : str
         One of :data:`inkedu.MODES`.
     view : view spec, optional
-        See :func:`camera_for`; default :data:`DEFAULT_VIEW`.
+        See :func:`camera_for`; default :data:`DEFAULT_VIEW`.  The object is
+        framed tightly (:func:`inkedu.camera.frame`).
     size : int or (width, height)
         Output size in pixels.
     style : str, InkStyle, dict or None
@@ -92,6 +93,8 @@ def still(mesh, mode="radial", view=None, *, size=512, style=None, supersample=1
     warmup : bool
         Render once before the timed frame, so the time excludes one-off
         work (curvature, upload, shader compilation).
+    up : str or (3,) float
+        The model's up axis (``"y"``, ``"z"``, ...; :func:`inkedu.camera.up_frame`).
     **overrides
         :class:`~inkedu.InkStyle` fields to change.
 
@@ -104,7 +107,8 @@ def still(mesh, mode="radial", view=None, *, size=512, style=None, supersample=1
     """
     mode = check_modes([mode])[0]
     m, _ = resolve_mesh(mesh)
-    cam = camera_for(m, view)
+    w, h = check_size(size)
+    cam = camera_for(m, view, aspect=w / h, up=up)
     with StillRenderer(size, supersample, antialias) as sr:
         if warmup:
             sr.render(m, mode, cam, style, **overrides)
