@@ -39,7 +39,7 @@ _LAZY = {
 }
 _SUBMODULES = {
     "curvature", "data", "mesh", "shapes", "modes", "style", "ramp", "shading", "camera", "render",
-    "benchmark", "teaching",
+    "benchmark", "teaching", "exercises",
     "figures", "widgets", "cli", "errors",
 }
 

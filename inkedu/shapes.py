@@ -30,6 +30,8 @@ __all__ = [
     "ellipsoid",
     "torus",
     "torus_curvature",
+    "torus_frame",
+    "torus_project",
     "ellipsoid_curvature",
     "spectral_noise",
     "rock",
@@ -170,6 +172,62 @@ def torus_curvature(points, R: float = 3.0, r: float = 1.0) -> tuple[np.ndarray,
     k_tube = np.full(len(p), 1.0 / r)
     k_ring = cos_v / (R + r * cos_v)
     return np.maximum(k_tube, k_ring), np.minimum(k_tube, k_ring)
+
+
+def torus_project(points, R: float = 3.0, r: float = 1.0) -> np.ndarray:
+    """The nearest points on the torus about z (tube radius ``r`` at distance ``R``).
+
+    Parameters
+    ----------
+    points : (n, 3) float
+        Points near the torus (not on its axis or its core circle).
+
+    Returns
+    -------
+    (n, 3) float64
+    """
+    p = np.asarray(points, float)
+    u = np.arctan2(p[:, 1], p[:, 0])
+    v = np.arctan2(p[:, 2], np.hypot(p[:, 0], p[:, 1]) - R)
+    rho = R + r * np.cos(v)
+    return np.column_stack([rho * np.cos(u), rho * np.sin(u), r * np.sin(v)])
+
+
+def torus_frame(points, R: float = 3.0, r: float = 1.0) -> dict:
+    """Exact normal, principal directions and curvatures of the torus about z.
+
+    At major angle ``u`` and minor angle ``v`` the outward normal is
+    ``(cos v cos u, cos v sin u, sin v)``; around the tube (direction
+    ``(-sin v cos u, -sin v sin u, cos v)``) the curvature is ``1/r``, around
+    the axis (direction ``(-sin u, cos u, 0)``) it is ``cos v / (R + r cos v)``.
+    ``1/r`` is always the larger, so ``dir_max`` goes around the tube.
+
+    Parameters
+    ----------
+    points : (n, 3) float
+        Points on (or near: they are projected) the torus.
+
+    Returns
+    -------
+    dict
+        ``normals``, ``dir_max``, ``dir_min`` (n, 3) and ``k_max``, ``k_min`` (n,),
+        with ``dir_min = normals × dir_max`` as in :class:`inkedu.curvature.Curvature`.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> fr = torus_frame(np.array([[4.0, 0.0, 0.0]]))     # outer equator
+    >>> fr["normals"].round(6).tolist(), float(fr["k_min"][0])
+    ([[1.0, 0.0, 0.0]], 0.25)
+    """
+    p = np.asarray(points, float)
+    u = np.arctan2(p[:, 1], p[:, 0])
+    v = np.arctan2(p[:, 2], np.hypot(p[:, 0], p[:, 1]) - R)
+    cu, su, cv, sv = np.cos(u), np.sin(u), np.cos(v), np.sin(v)
+    n = np.column_stack([cv * cu, cv * su, sv])
+    e1 = np.column_stack([-sv * cu, -sv * su, cv])
+    return {"normals": n, "dir_max": e1, "dir_min": np.cross(n, e1),
+            "k_max": np.full(len(p), 1.0 / r), "k_min": cv / (R + r * cv)}
 
 
 def ellipsoid_curvature(points, a: float = 3.0, b: float = 2.0, c: float = 1.0) -> tuple[np.ndarray, np.ndarray]:

@@ -10,7 +10,17 @@ notebooks teach with:
 * :func:`euler_kr`, :func:`plot_euler` — Euler's formula, Eq. (2);
 * :func:`curvature_check` — estimated against exact principal curvatures;
 * :func:`speed_table` — the paper's speed section measured on this machine;
-* :class:`Table` — a small table that prints as text and shows as HTML.
+* :class:`Table` — a small table that prints as text and shows as HTML;
+* the paper's passes by hand: :func:`rasterize` (a NumPy rasteriser) and
+  :func:`ink_numpy` (both passes in NumPy), :func:`compare_images` against
+  the GPU, :func:`style_differences` (inkedu's defaults against the paper's);
+* feature lines to measure the ink against: :func:`suggestive_lines`,
+  :func:`ridge_lines`, :func:`line_mask`, :func:`near_lines`, :func:`overlay`;
+* :func:`plot_radial_plane` (the paper's Fig. 6), :func:`sphere_ring`,
+  :func:`time_per_view`, :func:`view_vectors`;
+* :func:`copy_tutorials` — the series itself (``inkedu tutorials DIR``);
+* :func:`check` — a general self-check; each exercise's own check is in
+  :mod:`inkedu.exercises`.
 """
 
 from __future__ import annotations
@@ -24,7 +34,14 @@ from .benchmark import PAPER_FPS as _BENCH_PAPER_FPS
 
 __all__ = [
     "show", "plot_ramp", "plot_field", "euler_kr", "plot_euler", "curvature_check",
-    "speed_table", "PAPER_FPS", "Table", "dark_fraction", "nb_settings", "check",
+    "speed_table", "PAPER_FPS", "Table", "dark_fraction", "nb_settings", "check", "NotQuite",
+    # by hand: the paper's passes in NumPy
+    "project", "rasterize", "Raster", "ink_numpy", "compare_images", "style_differences",
+    # lines and measurements
+    "Lines", "isolines", "suggestive_lines", "ridge_lines", "line_mask", "near_lines", "near_lines_table",
+    "overlay", "sphere_ring", "time_per_view", "view_vectors", "plot_radial_plane", "radial_curve", "torus_kr", "live",
+    # the series
+    "tutorials_dir", "tutorial_files", "copy_tutorials", "DEFAULT_TUTORIALS_DIR",
 ]
 
 #: The paper's reported frame rates by (kind, size label), e.g.
@@ -431,40 +448,406 @@ def speed_table(meshes, frames=30, size=512, modes=("radial", "mean", "max"), cp
                       "— = the paper gives no number for this row")
 
 
+# -------------------------------------------------------------- by hand: NumPy pipeline
+def compare_images(a, b, labels=("NumPy", "GPU"), tolerance=8) -> Table:
+    """How far two images of the same size are apart, pixel by pixel.
+
+    Returns a :class:`Table` with the mean and largest difference (grey
+    levels 0..255, the largest over the colour channels) and the share of
+    pixels that differ by more than ``tolerance`` levels.
+    """
+    from .errors import ParameterError
+
+    x, y = np.asarray(a), np.asarray(b)
+    if x.shape != y.shape:
+        raise ParameterError(f"the images differ in shape: {x.shape} and {y.shape}")
+    d = np.abs(x.astype(np.int32) - y.astype(np.int32))
+    if d.ndim == 3:
+        d = d.max(axis=2)
+    rows = [[f"{labels[0]} vs {labels[1]}", float(d.mean()), int(d.max()), float((d > tolerance).mean())]]
+    return Table(["images", "mean |difference|", "max |difference|", f"share > {tolerance} levels"], rows,
+                 title="pixel differences (grey levels 0..255)")
+
+
+def style_differences(style, base="paper", mode=None) -> Table:
+    """The fields where ``style`` differs from ``base``, from their :meth:`InkStyle.describe` rows.
+
+    ``style_differences("line", "paper", mode="radial")`` lists every
+    default of inkedu's ``line`` preset that is not the paper's: the value
+    in each style (mode defaults filled in), where the field comes from and
+    what it does.
+
+    Returns
+    -------
+    Table
+    """
+    from .style import InkStyle
+
+    a, b = InkStyle.coerce(style), InkStyle.coerce(base)
+    name_a = style if isinstance(style, str) else "style"
+    name_b = base if isinstance(base, str) else "base"
+    fa, fb = (a.for_mode(mode), b.for_mode(mode)) if mode is not None else (a, b)
+    differ = set(fa.changes(fb))
+    rows_a = {r["field"]: r for r in a.describe(mode=mode)}
+    rows_b = {r["field"]: r for r in b.describe(mode=mode)}
+    rows = [[name, rows_a[name]["value"], rows_b[name]["value"], rows_a[name]["origin"], rows_a[name]["doc"]]
+            for name in rows_a if name in differ]
+    return Table(["field", name_a, name_b, "origin", "what it does"], rows,
+                 title=f"InkStyle fields where {name_a!r} differs from {name_b!r}"
+                       + (f" (mode {mode!r})" if mode else ""),
+                 note="every field with its range and doc: InkStyle.preset(name).describe(mode=...)")
+
+
+def overlay(image, lines, width=1):
+    """An image with line masks painted over it.
+
+    Parameters
+    ----------
+    image : (h, w, 3) uint8
+    lines : dict of colour -> (h, w) bool
+        E.g. ``{"tab:red": ridge_mask, "tab:blue": valley_mask}`` (any
+        matplotlib colour).
+    width : int
+        Dilate each mask by ``width - 1`` pixels.
+
+    Returns
+    -------
+    (h, w, 3) uint8
+    """
+    from matplotlib.colors import to_rgb
+    from scipy.ndimage import binary_dilation
+
+    out = np.array(image, dtype=np.uint8, copy=True)
+    for colour, mask in lines.items():
+        m = np.asarray(mask, bool)
+        if width > 1:
+            m = binary_dilation(m, iterations=int(width) - 1)
+        out[m] = np.round(np.asarray(to_rgb(colour)) * 255).astype(np.uint8)
+    return out
+
+
+def near_lines_table(cases, radius=2.0, title=None) -> Table:
+    """:func:`near_lines` for several (ink, lines, inside) cases, as one table.
+
+    Parameters
+    ----------
+    cases : dict of label -> (ink mask, line mask, object mask)
+    radius : float, pixels
+    """
+    rows = []
+    for label, (ink, ln, inside) in cases.items():
+        m = near_lines(ink, ln, inside, radius)
+        rows.append([label, m["ink_near_lines"], m["area_near_lines"], m["enrichment"], m["lines_near_ink"]])
+    return Table(["ink vs lines", f"ink within {radius:g} px of a line", "object within the same distance",
+                  "enrichment (ratio)", f"line pixels with ink within {radius:g} px"], rows,
+                 title=title or "how much ink lies near the lines",
+                 note="enrichment > 1: the ink gathers at the lines more than ink spread at random would")
+
+
+def sphere_ring(image, depth, threshold=128) -> dict:
+    """The ink ring of a sphere seen from far away, measured on an image.
+
+    Returns
+    -------
+    dict
+        ``radius_px`` (of the disc, from its area), ``inner_px`` (radius of
+        the paper-white inside, from its area), ``width_px`` (their
+        difference: the stroke width on screen) and ``fraction`` (inked share
+        of the disc).
+    """
+    inside = np.asarray(depth) > 0
+    img = np.asarray(image)
+    grey = img[..., :3].mean(axis=2) if img.ndim == 3 else img
+    ink = (grey < threshold) & inside
+    area = int(inside.sum())
+    R = math.sqrt(area / math.pi) if area else 0.0
+    inner = math.sqrt(max(area - int(ink.sum()), 0) / math.pi)
+    return {"radius_px": R, "inner_px": inner, "width_px": R - inner,
+            "fraction": ink.sum() / area if area else float("nan")}
+
+
+def time_per_view(curv, camera, repeats=5) -> float:
+    """Median milliseconds of one :meth:`Curvature.per_view` call (the paper's per-frame CPU work)."""
+    import time
+
+    times = []
+    for _ in range(max(1, int(repeats))):
+        t0 = time.perf_counter()
+        curv.per_view(camera)
+        times.append((time.perf_counter() - t0) * 1000.0)
+    return float(np.median(times))
+
+
+def view_vectors(curv, camera):
+    """Per vertex: the unit view vector ``v`` (toward the eye), ``w`` (its tangent part) and ``|w| = sin θ``.
+
+    Returns
+    -------
+    v, w : (n, 3) float
+    sin_theta : (n,) float
+    """
+    eye = np.asarray(getattr(camera, "position", camera), dtype=np.float64)
+    v = eye - np.asarray(curv.vertices)
+    v /= np.maximum(np.linalg.norm(v, axis=1, keepdims=True), 1e-300)
+    n = np.asarray(curv.normals)
+    w = v - np.einsum("ij,ij->i", v, n)[:, None] * n
+    return v, w, np.linalg.norm(w, axis=1)
+
+
+def torus_kr(points, toward_eye, R=3.0, r=1.0):
+    """Exact radial curvature of the torus about z at ``points``, for an eye far away.
+
+    Parameters
+    ----------
+    points : (n, 3) float
+        Points on the torus (see :func:`inkedu.shapes.torus_project`).
+    toward_eye : (3,) float
+        Unit vector toward the eye, the same at every point (an orthographic
+        view, as the per-view formula assumes when it differentiates).
+
+    Returns
+    -------
+    (n,) float
+        ``(k_max u² + k_min s²) / (u² + s²)`` with ``u = v·dir_max``, ``s = v·dir_min``
+        from :func:`inkedu.shapes.torus_frame`.
+    """
+    from .shapes import torus_frame
+
+    fr = torus_frame(points, R, r)
+    v = np.asarray(toward_eye, dtype=np.float64)
+    u = fr["dir_max"] @ v
+    s = fr["dir_min"] @ v
+    return (fr["k_max"] * u * u + fr["k_min"] * s * s) / np.maximum(u * u + s * s, 1e-300)
+
+
+def radial_curve(mesh, curv, camera, vertex, radius=None):
+    """The radial curve at a vertex: where the radial plane (``n`` and ``w``) cuts the mesh near it.
+
+    Returns
+    -------
+    segments : (k, 2, 3) float
+        Line segments (:func:`trimesh.intersections.mesh_plane` on the faces
+        within ``radius`` of the vertex; default 12 % of the mesh's size).
+    """
+    import trimesh
+
+    V = np.asarray(mesh.vertices, float)
+    F = np.asarray(mesh.faces)
+    p = V[vertex]
+    n = np.asarray(curv.normals[vertex])
+    _, w, sin = (a[vertex] for a in view_vectors(curv, camera))
+    what = w / max(float(sin), 1e-12)
+    size = radius or 0.12 * float(np.linalg.norm(np.ptp(V, axis=0)))
+    near = np.linalg.norm(V[F].mean(axis=1) - p, axis=1) < size
+    patch = trimesh.Trimesh(V, F[near], process=False)
+    segs = trimesh.intersections.mesh_plane(patch, plane_normal=np.cross(what, n), plane_origin=p)
+    return np.asarray(segs, dtype=np.float64).reshape(-1, 2, 3)
+
+
+def plot_radial_plane(mesh, curv, camera, vertex, *, radius=None, ax=None, title=None):
+    """The paper's Fig. 6 in 3D: at one vertex, ``n``, ``v``, ``w``, the radial plane and the radial curve.
+
+    The radial plane contains the normal ``n`` and ``w`` (the view vector
+    projected onto the tangent plane); it cuts the surface in the radial
+    curve (red, :func:`radial_curve`), whose curvature at the vertex is ``k_r``.
+
+    Parameters
+    ----------
+    mesh : trimesh.Trimesh
+    curv : inkedu.curvature.Curvature
+    camera : inkedu.Camera
+    vertex : int
+    radius : float, optional
+        Size of the surface patch shown (default: 12 % of the mesh's size).
+    ax : a matplotlib 3D axes, optional
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+    """
+    import matplotlib.pyplot as plt
+    from mpl_toolkits.mplot3d.art3d import Line3DCollection, Poly3DCollection
+
+    V = np.asarray(mesh.vertices, float)
+    F = np.asarray(mesh.faces)
+    p = V[vertex]
+    n = np.asarray(curv.normals[vertex])
+    v, w, sin = (a[vertex] for a in view_vectors(curv, camera))
+    what = w / max(float(sin), 1e-12)
+    size = radius or 0.12 * float(np.linalg.norm(np.ptp(V, axis=0)))
+    near = np.linalg.norm(V[F].mean(axis=1) - p, axis=1) < 0.6 * size
+    if ax is None:
+        fig = plt.figure(figsize=(5, 4.6))
+        ax = fig.add_subplot(projection="3d")
+    ax.add_collection3d(Poly3DCollection(V[F[near]], facecolor=(0.85, 0.85, 0.85, 0.5),
+                                         edgecolor=(0.6, 0.6, 0.6, 0.3), linewidths=0.2))
+    h = 0.6 * size  # the radial plane: spanned by w-hat and n
+    corners = np.array([p + a * h * what + b * h * n for a, b in ((-1, -1), (1, -1), (1, 1), (-1, 1))])
+    ax.add_collection3d(Poly3DCollection([corners], facecolor=(0.3, 0.5, 1.0, 0.15), edgecolor="tab:blue"))
+    segs = radial_curve(mesh, curv, camera, vertex, radius=0.6 * size)
+    if len(segs):
+        ax.add_collection3d(Line3DCollection(segs, colors="tab:red", linewidths=2.2))
+    L = 0.45 * size
+    for vec, colour, label in ((n, "k", "n"), (v, "tab:orange", "v"), (w, "tab:green", "w")):
+        ax.quiver(*p, *(L * vec), color=colour, linewidth=1.8, arrow_length_ratio=0.15)
+        ax.text(*(p + 1.12 * L * vec), label, color=colour, fontsize=9)
+    r = 0.6 * size
+    ax.set_xlim(p[0] - r, p[0] + r)
+    ax.set_ylim(p[1] - r, p[1] + r)
+    ax.set_zlim(p[2] - r, p[2] + r)
+    ax.set_box_aspect((1, 1, 1))
+    look = np.cross(what, n) + 0.3 * n + 0.15 * what  # almost square onto the radial plane
+    look /= np.linalg.norm(look)
+    ax.view_init(elev=float(np.degrees(np.arcsin(np.clip(look[2], -1, 1)))),
+                 azim=float(np.degrees(np.arctan2(look[1], look[0]))))
+    ax.set_axis_off()
+    theta = np.degrees(np.arccos(np.clip(np.dot(n, v), -1, 1)))
+    ax.set_title(title or f"radial plane (blue) and radial curve (red), θ = {theta:.0f}°", fontsize=9)
+    return ax
+
+
+def live(widget):
+    """Display a viewer together with a still of its current frame.
+
+    JupyterLab shows the live widget; a page without a kernel (the HTML of
+    ``make html``, a notebook viewer) shows the still instead.  Works with
+    any widget that has a ``frame()`` method returning an image (e.g.
+    :class:`inkedu.widgets.InkViewer`).
+    """
+    import base64
+
+    from IPython.display import display
+
+    from .widgets import png_bytes
+
+    bundle = dict(widget._repr_mimebundle_())
+    bundle["image/png"] = base64.b64encode(png_bytes(widget.frame())).decode("ascii")
+    display(bundle, raw=True)
+
+
+# -------------------------------------------------------------- the tutorials themselves
+def tutorials_dir():
+    """The folder of the tutorial notebooks inside the installed package (``inkedu/tutorials``)."""
+    from pathlib import Path
+
+    return Path(__file__).resolve().parent / "tutorials"
+
+
+def tutorial_files() -> list:
+    """The files of the series: the notebooks, their paired ``.py`` sources, ``jupytext.toml``, README."""
+    d = tutorials_dir()
+    files = sorted(d.glob("[0-9][0-9]_*.ipynb")) + sorted(d.glob("[0-9][0-9]_*.py"))
+    files += [p for p in (d / "jupytext.toml", d / "README.md") if p.exists()]
+    return files
+
+
+#: Where ``inkedu tutorials`` copies the series when no folder is given.
+DEFAULT_TUTORIALS_DIR = "inkedu-tutorials"
+
+
+def copy_tutorials(dest=None, force=False) -> list:
+    """Copy the tutorial series into ``dest`` (default ``./inkedu-tutorials``).
+
+    The notebooks read their meshes from the installed package
+    (:func:`inkedu.data.load`), so the copy runs anywhere.
+
+    Parameters
+    ----------
+    dest : str or Path, optional
+    force : bool
+        Overwrite files that are already there (otherwise nothing is written
+        and :class:`~inkedu.errors.InkeduError` names the first one).
+
+    Returns
+    -------
+    list of Path
+        The files written.
+    """
+    import os
+    import tempfile
+    from pathlib import Path
+
+    from .errors import InkeduError
+
+    out = Path(DEFAULT_TUTORIALS_DIR if dest is None else dest)
+    files = tutorial_files()
+    if not files:
+        raise InkeduError(f"the tutorials are missing from this installation ({tutorials_dir()})")
+    if out.exists() and not out.is_dir():
+        raise InkeduError(f"{out} exists and is not a folder")
+    existing = [out / f.name for f in files if (out / f.name).exists()]
+    if existing and not force:
+        raise InkeduError(f"{existing[0]} already exists ({len(existing)} of the {len(files)} files are there); "
+                          "use --force (force=True) to overwrite them")
+    out.mkdir(parents=True, exist_ok=True)
+    umask = os.umask(0)
+    os.umask(umask)
+    written = []
+    for f in files:
+        target = out / f.name
+        fd, tmp = tempfile.mkstemp(prefix=f".{f.name}.", suffix=".tmp", dir=out)
+        try:
+            with os.fdopen(fd, "wb") as fh:
+                fh.write(f.read_bytes())
+            os.chmod(tmp, 0o666 & ~umask)  # an ordinary file, not mkstemp's private one
+            os.replace(tmp, target)
+        except BaseException:
+            if os.path.exists(tmp):
+                os.unlink(tmp)
+            raise
+        written.append(target)
+    return written
+
+
 # -------------------------------------------------------------- exercises
-def check(answer, expected=None, *, what="your answer", test=None, rtol=1e-2, atol=1e-6,
-          hint=None):
-    """Self-check for an exercise cell.
+from ._lines import Lines, isolines, line_mask, near_lines, ridge_lines, suggestive_lines  # noqa: E402
+from ._raster import Raster, ink_numpy, project, rasterize  # noqa: E402
+from .exercises import NotQuite  # noqa: E402
+
+
+def check(answer, expected=None, *, what="your answer", test=None, rtol=1e-2, atol=1e-6, hint=None):
+    """A general self-check (the tutorials use :func:`inkedu.exercises.check`).
 
     ``answer is None`` means "not attempted yet": a reminder is printed and
     nothing fails.  Otherwise the answer is compared with ``expected``
     (numbers or arrays, with ``rtol`` / ``atol``; anything else with ``==``),
-    or ``test(answer)`` must be true.  A wrong answer raises an
-    ``AssertionError`` with a friendly message.
+    or ``test(answer)`` must be true.  A wrong answer raises
+    :class:`~inkedu.exercises.NotQuite` saying so — never what was expected
+    — and, for an array of the wrong shape or type, what was needed.
 
     Returns
     -------
     bool
         True when checked and correct, False when not attempted.
     """
+    from .exercises import array
+
     if answer is None:
         print(f"Not answered yet: replace None with {what} in the exercise cell above "
               "(a solution is at the end of the notebook).")
         return False
+    suffix = f" Hint: {hint}" if hint else ""
     if test is not None:
-        ok = bool(test(answer))
+        try:
+            ok = bool(test(answer))
+        except NotQuite as exc:
+            raise NotQuite(f"{exc}{suffix}") from None
+        except Exception as exc:  # noqa: BLE001 - report what went wrong with the answer, not a traceback
+            raise NotQuite(f"{what} could not be checked ({type(exc).__name__}: {exc}).{suffix}") from None
     else:
         try:
-            ok = bool(np.allclose(np.asarray(answer, float), np.asarray(expected, float),
-                                  rtol=rtol, atol=atol))
+            exp = np.asarray(expected, dtype=np.float64)
         except (TypeError, ValueError):
             ok = answer == expected
+        else:
+            try:
+                got = array(answer, what, exp.shape)
+            except NotQuite as exc:
+                raise NotQuite(f"{exc}{suffix}") from None
+            ok = bool(np.allclose(got, exp, rtol=rtol, atol=atol))
+            if not ok and exp.ndim == 0:
+                raise NotQuite(f"{what} = {float(got):g} is {'too large' if got > exp else 'too small'}.{suffix}")
     if not ok:
-        msg = f"Not quite: {what} is {answer!r}"
-        if expected is not None:
-            msg += f", expected about {expected!r}"
-        if hint:
-            msg += f". Hint: {hint}"
-        raise AssertionError(msg)
+        raise NotQuite(f"{what} is not right yet.{suffix}")
     print(f"Correct: {what} checks out.")
     return True
