@@ -10,13 +10,15 @@ PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.inkedu-installed
 PYTEST_ARGS ?=
 
-.PHONY: demo test lint lab bench sysdeps-gl sysdeps-browser venv data clean help
+.PHONY: demo test lint lab notebooks html bench sysdeps-gl sysdeps-browser venv data clean help
 
 help:
 	@echo "make demo    render a bundled mesh in every mode -> out/demo_compare.png"
 	@echo "make test    run all tests (installs what they need), after make lint"
-	@echo "make lint    ruff check of the package, tests, benchmarks, tools and notebooks"
-	@echo "make lab     open JupyterLab on notebooks/"
+	@echo "make lint    ruff check of the package (tutorial sources included), tests, benchmarks, tools"
+	@echo "make lab     open JupyterLab on notebooks/ (the tutorials, inkedu/tutorials)"
+	@echo "make notebooks  write each tutorial .ipynb from its .py source (stable cell ids, no outputs)"
+	@echo "make html    execute the tutorials and write them as HTML with outputs to out/site/"
 	@echo "make bench   curvature and renderer benchmarks (ratios against peers)"
 
 sysdeps-gl:
@@ -39,6 +41,7 @@ demo: sysdeps-gl $(STAMP)
 	$(PY) -m inkedu render rock --mode radial --size 768 --force -o out/demo.png
 	$(PY) -m inkedu compare rock vase --modes all --force -o out/demo_compare.png
 
+# inkedu/ includes the tutorials' .py sources (inkedu/tutorials, linked as notebooks/)
 lint: $(STAMP)
 	$(VENV)/bin/ruff check inkedu tests bench tools data
 
@@ -48,6 +51,12 @@ test: sysdeps-gl sysdeps-browser $(STAMP) lint
 
 lab: sysdeps-gl $(STAMP)
 	$(VENV)/bin/jupyter lab notebooks/ $$([ "$$(id -u)" -eq 0 ] && echo --allow-root)
+
+notebooks: $(STAMP)
+	$(PY) tools/notebooks.py
+
+html: sysdeps-gl $(STAMP)
+	$(PY) tools/site.py --out out/site
 
 bench: sysdeps-gl $(STAMP)
 	$(PY) -m pip install -q -e ".[test,bench]"

@@ -10,6 +10,7 @@
     inkedu turntable MESH --mode mean --frames 72 -o spin.gif      (or .mp4)
     inkedu bench [--meshes torus,rock_150k] [--modes radial,mean]
     inkedu demo [-o out/demo_compare.png]
+    inkedu tutorials [DIR] [--force]                                (the notebooks, default ./inkedu-tutorials)
 
 ``MESH`` is a mesh file (anything trimesh reads: OBJ, PLY, STL, OFF, GLB...)
 or the name of a bundled mesh (``inkedu.data.names()``); an existing file
@@ -356,6 +357,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("-s", "--size", type=_size, default=320, metavar="N|WxH", help="panel size")
     _output(p, default=DEMO_OUTPUT, what=f"figure file (default: {DEMO_OUTPUT})")
     _common(p, sub=True)
+
+    _add_tutorials(sub)
     return parser
 
 
@@ -538,9 +541,35 @@ def _cmd_demo(args) -> int:
     return _save_figure(fig, out, None)
 
 
+# ---- inkedu tutorials: copy the notebook series (self-contained; the work is inkedu.teaching.copy_tutorials)
+def _add_tutorials(sub):
+    from .teaching import DEFAULT_TUTORIALS_DIR
+
+    p = sub.add_parser("tutorials", help="copy the tutorial notebooks into a folder", epilog=_EPILOG,
+                       description="Copy the tutorial series (notebooks, their .py sources, README) into DIR "
+                                   f"(default ./{DEFAULT_TUTORIALS_DIR}) and print the folder; open it with "
+                                   "'jupyter lab DIR'. Files already there are kept unless --force is given.")
+    p.add_argument("dir", metavar="DIR", nargs="?", default=None,
+                   help=f"destination folder (default: ./{DEFAULT_TUTORIALS_DIR})")
+    p.add_argument("-f", "--force", action="store_true", help="overwrite notebooks already in DIR")
+    _common(p, sub=True)
+
+
+def _cmd_tutorials(args) -> int:
+    from .teaching import DEFAULT_TUTORIALS_DIR, copy_tutorials
+
+    written = copy_tutorials(args.dir, force=args.force)
+    print(Path(args.dir or DEFAULT_TUTORIALS_DIR))
+    if not getattr(args, "quiet", False):
+        print(f"inkedu: copied {len(written)} files; open them with: jupyter lab "
+              f"{args.dir or DEFAULT_TUTORIALS_DIR}", file=sys.stderr)
+    return EXIT_OK
+
+
 _COMMANDS = {
     "render": _cmd_render, "compare": _cmd_compare, "breakdown": _cmd_breakdown,
     "ramps": _cmd_ramps, "turntable": _cmd_turntable, "bench": _cmd_bench, "demo": _cmd_demo,
+    "tutorials": _cmd_tutorials,
 }
 
 
