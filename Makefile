@@ -56,7 +56,7 @@ notebooks: $(STAMP)
 	$(PY) tools/notebooks.py
 
 html: sysdeps-gl $(STAMP)
-	$(PY) tools/site.py --out out/site
+	$(PY) tools/build_site.py --out out/site
 
 bench: sysdeps-gl $(STAMP)
 	$(PY) -m pip install -q -e ".[test,bench]"

@@ -240,7 +240,7 @@ def test_notebook_executes(name, copied, fast_env):
             text = "".join(o.get("text", "") for o in c.outputs if o.output_type == "stream")
             assert text.count("Not answered yet") == c.source.count("X.check(") and "Correct" not in text, c["id"]
     # the page `make html` writes: figures embedded, no widget left without a still or a note
-    site = _tool("site")
+    site = _tool("build_site")
     page = site.to_html(nb)
     assert site.images_in(page) >= 3, f"{name}: the HTML page has too few figures"
     assert "RFBOutputContext" not in page
@@ -264,7 +264,7 @@ def test_series_within_budget(copied, fast_env):
 
 def test_site_index_and_summary():
     """The index page lists each notebook with its title and what it teaches."""
-    site = _tool("site")
+    site = _tool("build_site")
     nb = _read(NOTEBOOKS[1])
     title, learn = site.summary(nb)
     assert title.startswith("2 · L·n texture mapping") and "<li>" in learn

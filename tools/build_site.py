@@ -2,9 +2,9 @@
 
 ::
 
-    .venv/bin/python tools/site.py                 # -> out/site/index.html + one page per notebook
-    .venv/bin/python tools/site.py --fast          # small renders (INKEDU_NB_FAST=1), as CI runs them
-    .venv/bin/python tools/site.py --only 03       # one notebook
+    .venv/bin/python tools/build_site.py                 # -> out/site/index.html + one page per notebook
+    .venv/bin/python tools/build_site.py --fast          # small renders (INKEDU_NB_FAST=1), as CI runs them
+    .venv/bin/python tools/build_site.py --only 03       # one notebook
 
 ``make html`` runs the first.  The notebooks are executed in a temporary copy
 of the series (``inkedu.teaching.copy_tutorials``), so the stored ``.ipynb``
@@ -93,8 +93,13 @@ def summary(nb) -> tuple[str, str]:
     first = nb.cells[0].source if nb.cells else ""
     title = next((ln.lstrip("# ").strip() for ln in first.splitlines() if ln.startswith("# ")), "notebook")
     learn = first.split("**What you will learn**", 1)[-1] if "**What you will learn**" in first else ""
-    bullets = "\n".join(ln for ln in learn.strip().splitlines() if ln.strip())
-    return title, mistune.html(bullets) if bullets else ""
+    bullets = []
+    for ln in learn.strip().splitlines():  # the bullet list: "* ..." lines and their indented continuations
+        if ln.startswith("* ") or (bullets and ln.startswith("  ")):
+            bullets.append(ln)
+        elif bullets:
+            break
+    return title, mistune.html("\n".join(bullets)) if bullets else ""
 
 
 def index_html(entries) -> str:
@@ -104,7 +109,9 @@ def index_html(entries) -> str:
         items.append(f"<li><h2><a href='{html.escape(name)}'>{html.escape(title)}</a></h2>"
                      f"<div class='learn'>{learn}</div>"
                      f"<p class='meta'>executed in {seconds:.0f} s</p></li>")
-    return ("<!doctype html><html><head><meta charset='utf-8'><title>inkedu tutorials</title>"
+    mathjax = ("<script>window.MathJax={tex:{inlineMath:[['$','$']],displayMath:[['$$','$$']]}};</script>"
+               "<script async src='https://cdn.jsdelivr.net/npm/mathjax@3/es5/tex-chtml.js'></script>")
+    return ("<!doctype html><html><head><meta charset='utf-8'><title>inkedu tutorials</title>" + mathjax +
             "<style>body{font-family:system-ui,sans-serif;max-width:52em;margin:2em auto;padding:0 1em;"
             "line-height:1.45}li{list-style:none;margin:0 0 1.5em}h2{margin:.2em 0}"
             ".meta{color:#777;font-size:.85em}</style></head><body>"
