@@ -271,7 +271,7 @@ def up_frame(up="y") -> tuple[np.ndarray, np.ndarray, np.ndarray]:
             if safe_norm(cand) > 1e-6:
                 f = cand / safe_norm(cand)
                 break
-    r = np.cross(u, f)
+    r = np.cross(u, f) + 0.0  # + 0.0: no negative zeros
     return u, f, r
 
 
@@ -403,8 +403,8 @@ def frame(mesh, azimuth: float = 0.0, elevation: float = 0.0, *, aspect: float =
     --------
     >>> import numpy as np, trimesh
     >>> box = trimesh.creation.box((4.0, 1.0, 1.0))
-    >>> cam = frame(box, 0, 0, aspect=1.0)            # a long box seen from the front
-    >>> wide = orbit(box, 0, 0)
+    >>> cam = frame(box, 90, 0, aspect=1.0)           # a long box seen end-on
+    >>> wide = orbit(box, 90, 0)
     >>> bool(np.linalg.norm(cam.position - cam.target) < np.linalg.norm(wide.position - wide.target))
     True
     """

@@ -12,6 +12,7 @@
     inkedu batch models/ extra/*.obj -o drawings --modes radial,mean --views 8
     inkedu demo [-o out/demo_compare.png]
     inkedu doctor [--json]
+    inkedu tutorials [DIR] [--force]       (the notebooks, default ./inkedu-tutorials)
 
 ``MESH`` is a mesh file (anything trimesh reads: OBJ, PLY, STL, OFF, GLB...)
 or the name of a bundled mesh (``inkedu.data.names()``); an existing file
@@ -425,6 +426,7 @@ def build_parser() -> argparse.ArgumentParser:
                                    "for help. Exit status 0 when a backend works, 1 otherwise.")
     p.add_argument("--json", action="store_true", help="print the report as JSON")
     _common(p, sub=True)
+    _add_tutorials(sub)
     return parser
 
 
@@ -667,12 +669,35 @@ def _cmd_doctor(args) -> int:
     from . import doctor
 
     return doctor.run(as_json=args.json)
+# ---- inkedu tutorials: copy the notebook series (self-contained; the work is inkedu.teaching.copy_tutorials)
+def _add_tutorials(sub):
+    from .teaching import DEFAULT_TUTORIALS_DIR
+
+    p = sub.add_parser("tutorials", help="copy the tutorial notebooks into a folder", epilog=_EPILOG,
+                       description="Copy the tutorial series (notebooks, their .py sources, README) into DIR "
+                                   f"(default ./{DEFAULT_TUTORIALS_DIR}) and print the folder; open it with "
+                                   "'jupyter lab DIR'. Files already there are kept unless --force is given.")
+    p.add_argument("dir", metavar="DIR", nargs="?", default=None,
+                   help=f"destination folder (default: ./{DEFAULT_TUTORIALS_DIR})")
+    p.add_argument("-f", "--force", action="store_true", help="overwrite notebooks already in DIR")
+    _common(p, sub=True)
+
+
+def _cmd_tutorials(args) -> int:
+    from .teaching import DEFAULT_TUTORIALS_DIR, copy_tutorials
+
+    written = copy_tutorials(args.dir, force=args.force)
+    print(Path(args.dir or DEFAULT_TUTORIALS_DIR))
+    if not getattr(args, "quiet", False):
+        print(f"inkedu: copied {len(written)} files; open them with: jupyter lab "
+              f"{args.dir or DEFAULT_TUTORIALS_DIR}", file=sys.stderr)
+    return EXIT_OK
 
 
 _COMMANDS = {
     "render": _cmd_render, "compare": _cmd_compare, "breakdown": _cmd_breakdown,
     "ramps": _cmd_ramps, "turntable": _cmd_turntable, "bench": _cmd_bench, "batch": _cmd_batch,
-    "demo": _cmd_demo, "doctor": _cmd_doctor,
+    "demo": _cmd_demo, "doctor": _cmd_doctor, "tutorials": _cmd_tutorials,
 }
 
 

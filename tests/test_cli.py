@@ -16,7 +16,8 @@ from inkedu import cli
 from inkedu.cli import main
 
 REPO = Path(__file__).resolve().parents[1]
-COMMANDS = ("render", "compare", "breakdown", "ramps", "turntable", "bench", "batch", "demo", "doctor")
+COMMANDS = ("render", "compare", "breakdown", "ramps", "turntable", "bench", "batch", "demo", "doctor",
+            "tutorials")
 
 
 def run(capsys, *argv):
