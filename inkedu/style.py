@@ -271,6 +271,10 @@ class InkStyle:
     smooth: int = _f(1, "int", "iterations of 1-ring curvature and derivative-tensor smoothing (once per mesh)",
                      "rtsc diffuse_curv / diffuse_dcurv, 1-ring form", "pass 2", low=0, high=20, step=1,
                      modes="curvature")
+    smooth_radius: float = _f(0.0, "float", "σ of rtsc's Gaussian smoothing of the curvature and derivative "
+                              "tensors, in feature sizes (rtsc: 0.5); calms a scan's bumps; 0 = off; before smooth",
+                              "rtsc diffuse_curv / diffuse_dcurv (Gaussian, σ = 0.5 feature size)", "pass 2",
+                              low=0.0, high=4.0, step=0.05, modes="curvature")
     # ---- how the passes combine
     passes: str = _f("both", "choice", "which lookups to show: both, or each pass alone (for teaching)",
                      "paper §2 (two passes)", "passes", choices=("both", "pass1", "pass2"))

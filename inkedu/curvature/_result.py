@@ -305,6 +305,69 @@ class Curvature:
         cache[iterations] = out
         return out
 
+    def diffused(self, sigma, progress=None):
+        """A new :class:`Curvature` after rtsc's Gaussian smoothing of radius ``sigma``.
+
+        rtsc's ``diffuse_curv`` and ``diffuse_dcurv``: every vertex's tensors
+        become the average over the vertices within ``2.5 sigma``, weighted by
+        point area, normal agreement and rtsc's Gaussian of the distance
+        (:func:`inkedu.curvature.smooth.gaussian_tensors`); then
+        re-diagonalised.  rtsc starts at ``sigma = 0.5 * feature_size``.
+        Results are cached on this object.
+
+        Parameters
+        ----------
+        sigma : float
+            A length (mesh units); 0 returns this object.
+        progress : bool or None
+
+        Returns
+        -------
+        Curvature
+        """
+        try:
+            sigma = float(sigma)
+        except (TypeError, ValueError):
+            raise ParameterError(f"sigma must be a length >= 0, got {sigma!r}") from None
+        if not (np.isfinite(sigma) and sigma >= 0.0):
+            raise ParameterError(f"sigma must be a length >= 0, got {sigma!r}")
+        if sigma == 0.0:
+            return self
+        cache = self._aux.setdefault("diffused", {})
+        hit = cache.get(sigma)
+        if hit is not None:
+            return hit
+        from .smooth import gaussian_tensors
+
+        dmax, dmin, kmax, kmin, dc = gaussian_tensors(
+            self.vertices, self.normals, self.point_areas, self.dir_max, self.dir_min,
+            self.k_max, self.k_min, self.dcurv, sigma, progress=progress)
+        out = Curvature(
+            vertices=self.vertices, faces=self.faces, normals=self.normals,
+            point_areas=self.point_areas, k_max=kmax, k_min=kmin,
+            dir_max=dmax, dir_min=dmin, mean=0.5 * (kmax + kmin), gaussian=kmax * kmin,
+            dcurv=dc, feature_size=self.feature_size, n_dropped_faces=self.n_dropped_faces,
+            smoothing=self.smoothing)
+        out._aux["length"] = self.length
+        if "edges" in self._aux:
+            out._aux["edges"] = self._aux["edges"]
+        cache[sigma] = out
+        return out
+
+    def for_style(self, style):
+        """The curvature a style draws with: rtsc's Gaussian (``smooth_radius``), then 1-ring (``smooth``).
+
+        Parameters
+        ----------
+        style : inkedu.InkStyle
+
+        Returns
+        -------
+        Curvature
+        """
+        c = self.diffused(style.smooth_radius * self.feature_size) if style.smooth_radius > 0 else self
+        return c.smoothed(style.smooth)
+
     # ----------------------------------------------------------- construction
     @classmethod
     def from_arrays(cls, vertices, faces, normals, k_max, k_min, dir_max, dcurv, feature_size,

@@ -1,19 +1,21 @@
-"""Optional 1-ring smoothing of curvature, its derivative and per-view fields.
+"""Optional smoothing of curvature, its derivative and per-view fields.
 
 rtsc smooths curvatures (``diffuse_curv``), derivatives (``diffuse_dcurv``)
-and scalar fields with a weighted average over a neighbourhood; inkedu
-offers the 1-ring version of the same weights, applied ``iterations``
-times (more iterations reach further)::
+and scalar fields with a weighted average over a neighbourhood.  inkedu has
+one such average (``_diffuse``) over two neighbourhoods: the 1-ring, applied
+``iterations`` times (:func:`smooth_tensors`, more iterations reach further),
+and rtsc's own Gaussian of radius σ (:func:`gaussian_tensors`, every vertex
+within 2.5 σ, one pass)::
 
     f'(i) = [A_i f(i) + Σ_j w_ij f(j→i)] / [A_i + Σ_j w_ij],
     w_ij  = A_j · max(n_i · n_j, 0)                  (j a 1-ring neighbour of i)
 
 ``A`` is the point area and ``f(j→i)`` the neighbour's value expressed in
 vertex ``i``'s frame (tensors are rotated as trimesh2's ``proj_curv`` /
-``proj_dcurv`` do; scalars are used as they are).  rtsc additionally
-multiplies by a Gaussian of the distance; with a 1-ring stencil that factor
-is close to 1 and is omitted.  Vertices with zero total weight keep their
-value.
+``proj_dcurv`` do; scalars are used as they are).  The Gaussian version
+multiplies ``w_ij`` by rtsc's Gaussian of the distance
+(:func:`gaussian_weight`); with a 1-ring stencil that factor is close to 1
+and is omitted.  Vertices with zero total weight keep their value.
 """
 
 from __future__ import annotations
@@ -23,7 +25,8 @@ import numpy as np
 from .derivative import project_dcurv, rotate_dcurv
 from .tensor import diagonalize
 
-__all__ = ["CHUNK", "ring_edges", "scalar_smoother", "smooth_tensors"]
+__all__ = ["CHUNK", "GAUSSIAN_REACH", "gaussian_tensors", "gaussian_weight", "ring_edges", "scalar_smoother",
+           "smooth_tensors"]
 
 
 #: directed edges per block of :func:`smooth_tensors` (temporaries stay in cache)
@@ -95,11 +98,95 @@ def smooth_tensors(normals, areas, dir_max, dir_min, k_max, k_min, dcurv, edges,
     dir_max, dir_min, k_max, k_min, dcurv
         Re-diagonalised; ``dcurv`` in the new principal frame.
     """
+    dst, src = edges
+    E = len(dst)
+    bounds = [(s, min(s + CHUNK, E)) for s in range(0, E, CHUNK)]
+
+    def blocks():
+        for s, e in bounds:
+            yield dst[s:e], src[s:e], None
+
+    return _diffuse(normals, areas, dir_max, dir_min, k_max, k_min, dcurv, blocks, int(iterations),
+                    len(bounds), progress, E > 600_000)
+
+
+#: rtsc's stand-in for a Gaussian (``diffuse.cc``): ``1 - d²(0.32 - 0.0256 d²) = (1 - 0.16 d²)²``
+#: for ``d² = |p_i - p_j|² / σ²`` below 6.25 (2.5 σ), 0 beyond (a smooth, compact bump).
+GAUSSIAN_REACH = 2.5
+#: receiving vertices per block of :func:`gaussian_tensors` (pairs found with a k-d tree)
+GAUSSIAN_BLOCK = 2048
+
+
+def gaussian_weight(d2):
+    """rtsc's Gaussian weight of squared distances in units of σ² (0 at and beyond 2.5 σ)."""
+    d2 = np.asarray(d2, dtype=np.float64)
+    return np.where(d2 < GAUSSIAN_REACH**2, 1.0 - d2 * (0.32 - d2 * 0.0256), 0.0)
+
+
+def gaussian_tensors(positions, normals, areas, dir_max, dir_min, k_max, k_min, dcurv, sigma,
+                     progress=None):
+    """rtsc's ``diffuse_curv`` / ``diffuse_dcurv``: one Gaussian-weighted average of the tensors.
+
+    The same weighted tensor average as :func:`smooth_tensors` (each
+    neighbour's tensors rotated into the receiving vertex's frame, weighted by
+    ``A_j · max(n_i · n_j, 0)``, the vertex itself by ``A_i``), over every
+    vertex within ``2.5 σ`` instead of the 1-ring, each further weighted by
+    rtsc's Gaussian :func:`gaussian_weight`.  rtsc reaches those vertices by
+    a flood fill across facing neighbours; here they are found by distance
+    with a k-d tree (:class:`scipy.spatial.cKDTree`), so two sheets closer
+    than ``2.5 σ`` whose normals agree (rare on real meshes) also mix.
+    Memory is bounded: the pairs are found and used block by block.
+
+    Parameters
+    ----------
+    positions : (n, 3) float
+    normals, areas, dir_max, dir_min, k_max, k_min, dcurv
+        As for :func:`smooth_tensors`.
+    sigma : float > 0
+        A length (rtsc uses half the feature size).
+    progress : bool or None
+
+    Returns
+    -------
+    dir_max, dir_min, k_max, k_min, dcurv
+    """
+    from scipy.spatial import cKDTree
+
+    p = np.asarray(positions, dtype=np.float64)
+    n = len(p)
+    sigma = float(sigma)
+    tree = cKDTree(p)
+    starts = list(range(0, n, GAUSSIAN_BLOCK))
+    reach = GAUSSIAN_REACH * sigma
+    itype = np.int32 if n < 2**31 else np.intp
+
+    def blocks():
+        for s in starts:
+            e = min(s + GAUSSIAN_BLOCK, n)
+            m = cKDTree(p[s:e]).sparse_distance_matrix(tree, reach, output_type="ndarray")
+            d = m["i"].astype(itype) + s
+            src = m["j"].astype(itype)
+            keep = d != src
+            d, src, dist = d[keep], src[keep], m["v"][keep]
+            order = np.lexsort((src, d))  # a fixed order: the same sums every run
+            d, src, g = d[order], src[order], gaussian_weight((dist[order] / sigma) ** 2)
+            for a in range(0, len(d), CHUNK):  # cache-sized pieces, as the 1-ring's
+                yield d[a:a + CHUNK], src[a:a + CHUNK], g[a:a + CHUNK]
+
+    return _diffuse(normals, areas, dir_max, dir_min, k_max, k_min, dcurv, blocks, 1, len(starts),
+                    progress, n > 200_000)
+
+
+def _diffuse(normals, areas, dir_max, dir_min, k_max, k_min, dcurv, blocks, iterations, nblocks,
+             progress, big):
+    """The weighted tensor average shared by :func:`smooth_tensors` and :func:`gaussian_tensors`.
+
+    ``blocks()`` yields ``(dst, src, g)``: receiving and sending vertices of
+    a block of pairs and an extra weight per pair (None: 1).
+    """
     from .. import _progress
 
-    dst, src = edges
     n = len(areas)
-    E = len(dst)
     areas = np.asarray(areas, dtype=np.float64)
     normals = np.asarray(normals, dtype=np.float64)
     dir_max = np.asarray(dir_max, dtype=np.float64)
@@ -107,10 +194,7 @@ def smooth_tensors(normals, areas, dir_max, dir_min, k_max, k_min, dcurv, edges,
     k_max = np.asarray(k_max, dtype=np.float64)
     k_min = np.asarray(k_min, dtype=np.float64)
     dcurv = np.asarray(dcurv, dtype=np.float64)
-    iterations = int(iterations)
-    bounds = [(s, min(s + CHUNK, E)) for s in range(0, E, CHUNK)]
-    bar = _progress.bar(iterations * len(bounds), "inkedu smoothing", progress=progress,
-                        big=E > 600_000)
+    bar = _progress.bar(iterations * nblocks, "inkedu smoothing", progress=progress, big=big)
     inv = ok = None
     try:
         for _ in range(iterations):
@@ -121,14 +205,15 @@ def smooth_tensors(normals, areas, dir_max, dir_min, k_max, k_min, dcurv, edges,
             table[:, 9], table[:, 10], table[:, 11:15], table[:, 15] = k_max, k_min, dcurv, areas
             frames = np.ascontiguousarray(table[:, :9])
             acc = np.zeros((8 if inv is None else 7, n))
-            for s, e in bounds:
-                d = dst[s:e]
-                S = np.take(table, src[s:e], axis=0)                   # (k, 16)
+            for d, src, g in blocks():
+                S = np.take(table, src, axis=0)                        # (k, 16)
                 Md = np.take(frames, d, axis=0).reshape(-1, 3, 1, 3)   # rows X, Y, N
                 # R[:, a, b] = (row a of the receiving frame) . (row b of the sending one)
                 R = _dot3(Md, S[:, :9].reshape(-1, 1, 3, 3))
                 ndot = R[:, 2, 2]
                 w = S[:, 15] * np.maximum(ndot, 0.0)
+                if g is not None:
+                    w = w * g
                 den = 1.0 + ndot
                 den = np.where(den > 0.0, den, 1.0)
                 # rotate the receiving frame into the neighbour's tangent plane

@@ -270,8 +270,8 @@ class InkRenderer:
             raise MeshError("the mesh has face indices outside its vertex list")
         return tm
 
-    def _curvature_for(self, tm, given, smooth: int):
-        """The Curvature pass 2 uses: ``given`` or computed, smoothed ``smooth`` times."""
+    def _curvature_for(self, tm, given, st):
+        """The Curvature pass 2 uses: ``given`` or computed, smoothed as the style says."""
         from ..curvature import Curvature, compute
 
         if given is not None:
@@ -285,12 +285,12 @@ class InkRenderer:
             curv = given
         else:
             curv = compute(tm)
-        return curv.smoothed(smooth)
+        return curv.for_style(st)
 
-    def _entry(self, tm, need_curv: bool, smooth: int, curvature):
+    def _entry(self, tm, need_curv: bool, st, curvature):
         gk = _geom_key(tm)
         ck = id(curvature) if curvature is not None else None
-        key = gk + (ck, smooth if need_curv else None)
+        key = gk + (ck, (st.smooth, st.smooth_radius) if need_curv else None)
         e = self._entries.get(key)
         if e is None and not need_curv:
             for k, cand in self._entries.items():  # any uploaded variant has the normals
@@ -300,7 +300,7 @@ class InkRenderer:
         if e is not None:
             self._entries.move_to_end(e.key)
             return e
-        e = self._build_entry(tm, key, need_curv, smooth, curvature)
+        e = self._build_entry(tm, key, need_curv, st, curvature)
         self._entries[key] = e
         while len(self._entries) > self.cache_size:
             _, old = self._entries.popitem(last=False)
@@ -315,12 +315,12 @@ class InkRenderer:
         if self._gl is not None and not self._gl.closed:
             self._gl.forget_mesh(e.pmesh)
 
-    def _build_entry(self, tm, key, need_curv, smooth, curvature):
+    def _build_entry(self, tm, key, need_curv, st, curvature):
         pyrender = self._pyrender
         positions = np.asarray(tm.vertices, dtype=np.float64)
         faces = np.asarray(tm.faces, dtype=np.int64)
         if need_curv:
-            attrs = _program.mesh_attributes(positions, faces, self._curvature_for(tm, curvature, smooth))
+            attrs = _program.mesh_attributes(positions, faces, self._curvature_for(tm, curvature, st))
         else:
             normals = None if curvature is None else curvature.normals
             attrs = _program.mesh_attributes(positions, faces, normals=normals)
@@ -353,7 +353,7 @@ class InkRenderer:
         m = _modes.get(mode)
         st = resolve_style(mode, style, overrides)
         tm = self._as_trimesh(mesh)
-        e = self._entry(tm, m.needs_curvature, st.smooth, curvature)
+        e = self._entry(tm, m.needs_curvature, st, curvature)
         return self._gain(e, m.name, st) if m.needs_curvature else None
 
     def _gain(self, e, mode, st) -> float:
@@ -465,7 +465,7 @@ class InkRenderer:
         st = resolve_style(mode, style, overrides)
         session = self._session()
         tm = self._as_trimesh(mesh)
-        e = self._entry(tm, m.needs_curvature, st.smooth, curvature)
+        e = self._entry(tm, m.needs_curvature, st, curvature)
         cam = as_camera(camera, e.attrs.positions)
         gain = self._gain(e, m.name, st) if m.needs_curvature else 0.0
         fs = _program.frame_state(e.attrs, m.name, st, cam, gain)
@@ -609,11 +609,11 @@ class InkRenderer:
         -------
         inkedu.curvature.PerView
             From the curvature the renderer uploads (smoothed as the style's
-            ``smooth`` says).
+            ``smooth_radius`` and ``smooth`` say).
         """
         st = resolve_style("radial", style, overrides)
         tm = self._as_trimesh(mesh)
-        e = self._entry(tm, True, st.smooth, curvature)
+        e = self._entry(tm, True, st, curvature)
         cam = as_camera(camera, e.attrs.positions)
         return e.attrs.curvature.per_view(cam)
 
