@@ -1,5 +1,6 @@
 # inkedu: two commands do all set-up.
-#   make demo   render the bundled meshes in every mode -> out/demo_compare.png
+#   make demo   the bundled meshes in every mode -> out/demo_compare.png, and in the
+#               paper / line / wash styles -> out/demo_styles.png (the README's hero figure)
 #   make test   run the test suite (unit, render, notebooks, browser)
 # Each target bootstraps what it needs: Debian GL libraries (apt-get as root,
 # otherwise the exact command is printed) and a .venv with inkedu installed editable.
@@ -16,7 +17,7 @@ PYTEST_ARGS ?=
 .PHONY: demo test lint lab notebooks html bench sysdeps-gl sysdeps-browser sysdeps-test venv data clean help
 
 help:
-	@echo "make demo    render a bundled mesh in every mode -> out/demo_compare.png"
+	@echo "make demo    every mode -> out/demo_compare.png, paper/line/wash -> out/demo_styles.png"
 	@echo "make test    run all tests (installs what they need), after make lint"
 	@echo "make lint    ruff check of the package (tutorial sources included), tests, benchmarks, tools"
 	@echo "make lab     open JupyterLab on notebooks/ (the tutorials, inkedu/tutorials)"
@@ -45,8 +46,8 @@ venv: $(STAMP)
 
 demo: sysdeps-gl $(STAMP)
 	@mkdir -p out
-	$(PY) -m inkedu render rock --mode radial --size 768 --force -o out/demo.png
-	$(PY) -m inkedu compare rock vase --modes all --force -o out/demo_compare.png
+	$(PY) -m inkedu render rock --mode radial --style wash --size 768 --force -o out/demo.png
+	$(PY) -m inkedu demo --force -o out/demo_compare.png
 
 # inkedu/ includes the tutorials' .py sources (inkedu/tutorials, linked as notebooks/)
 lint: $(STAMP)

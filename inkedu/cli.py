@@ -62,6 +62,9 @@ __all__ = ["main", "build_parser"]
 #: Default output of ``inkedu demo`` (used by ``make demo``).
 DEMO_OUTPUT = Path("out") / "demo_compare.png"
 DEMO_MESH = "vase"
+#: The hero figure of ``inkedu demo`` (beside its output): these meshes in these styles.
+DEMO_HERO_MESHES = ("mountain", "rock", "vase")
+DEMO_HERO_STYLES = ("paper", "line", "wash")
 
 EXIT_OK, EXIT_RUNTIME, EXIT_USAGE, EXIT_INTERRUPTED, EXIT_TERMINATED = 0, 1, 2, 130, 143
 
@@ -181,6 +184,15 @@ def _mode_list(text: str) -> list[str]:
     if bad:
         raise argparse.ArgumentTypeError(
             f"unknown mode {bad[0]!r}; choose from {', '.join(_modes.NAMES)} (or 'all')")
+    return items
+
+
+def _style_list(text: str) -> list[str]:
+    items = [s.strip() for s in text.split(",") if s.strip()]
+    if not items:
+        raise argparse.ArgumentTypeError("give at least one style, e.g. paper,line,wash")
+    for s in items:
+        _style_name(s)
     return items
 
 
@@ -351,6 +363,8 @@ def build_parser() -> argparse.ArgumentParser:
     _look(p, single_mode=False, size_default=384)
     p.add_argument("--view", type=_view, action="append", default=None, metavar="AZ,EL[,D]",
                    help="a camera view, repeatable: one row per view (default: 30,20)")
+    p.add_argument("--styles", type=_style_list, default=None, metavar="S1,S2,...",
+                   help="columns of styles (presets, e.g. paper,line,wash) for each mode, instead of --style")
     _up_arg(p)
     p.add_argument("--title", default=None, help="a title line above the grid")
     p.add_argument("--dpi", type=_float("--dpi", positive=True), default=None,
@@ -413,7 +427,9 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("demo", help="the main demo: a bundled mesh in every mode", epilog=_EPILOG,
                        description=f"Render a bundled mesh ({DEMO_MESH}) in every mode into one "
-                                   f"comparison figure (default {DEMO_OUTPUT}) and print its path.")
+                                   f"comparison figure (default {DEMO_OUTPUT}), and the hero figure "
+                                   f"({', '.join(DEMO_HERO_MESHES)} in the {', '.join(DEMO_HERO_STYLES)} styles) "
+                                   "beside it as <name>_styles.png; print both paths.")
     p.add_argument("--mesh", default=DEMO_MESH, help=f"mesh file or bundled name (default: {DEMO_MESH})")
     p.add_argument("-s", "--size", type=_size, default=320, metavar="N|WxH", help="panel size")
     _output(p, default=DEMO_OUTPUT, what=f"figure file (default: {DEMO_OUTPUT})")
@@ -582,7 +598,7 @@ def _cmd_compare(args) -> int:
     out = _check_output(args.output, figures.FIGURE_FORMATS, args.force, "a figure")
     fig = figures.compare(args.mesh, modes=args.modes, views=args.view, style=_style(args), size=args.size,
                           supersample=args.supersample, antialias=args.antialias, title=args.title,
-                          progress=_progress(args), up=args.up)
+                          progress=_progress(args), up=args.up, styles=args.styles)
     return _save_figure(fig, out, args.dpi)
 
 
@@ -605,7 +621,7 @@ def _cmd_ramps(args) -> int:
     view = (args.azimuth, args.elevation) + ((args.distance,) if args.distance else ())
     fig = figures.ramp_gallery(args.mesh, None, args.mode, view, args.size,
                                supersample=args.supersample, antialias=args.antialias,
-                               progress=_progress(args), up=args.up)
+                               progress=_progress(args), up=args.up, styles=args.styles)
     return _save_figure(fig, out, args.dpi)
 
 
@@ -659,10 +675,16 @@ def _cmd_demo(args) -> int:
     from . import figures
 
     out = _check_output(args.output, figures.FIGURE_FORMATS, args.force, "a figure")
+    hero = _check_output(out.with_name(f"{out.stem.removesuffix('_compare')}_styles{out.suffix}"),
+                         figures.FIGURE_FORMATS, args.force, "a figure")
     fig = figures.compare(args.mesh, modes=list(_modes.NAMES), size=args.size,
                           title=f"inkedu · {Path(str(args.mesh)).stem} in every mode",
                           progress=_progress(args))
-    return _save_figure(fig, out, None)
+    _save_figure(fig, out, None)
+    fig = figures.compare(list(DEMO_HERO_MESHES), modes=["radial"], styles=list(DEMO_HERO_STYLES),
+                          size=args.size, title="inkedu · the paper's method, pen and ink, ink wash",
+                          progress=_progress(args))
+    return _save_figure(fig, hero, None)
 
 
 def _cmd_doctor(args) -> int:

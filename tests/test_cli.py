@@ -372,10 +372,14 @@ def test_demo_writes_every_mode(capsys, tmp_path):
     out = tmp_path / "out" / "demo_compare.png"
     code, stdout, err = run(capsys, "demo", "--size", "64", "-o", str(out), "-q")
     assert code == 0, err
-    assert stdout.strip() == str(out)
-    assert out.is_file()
+    hero = out.with_name("demo_styles.png")
+    assert stdout.split() == [str(out), str(hero)]
     with Image.open(out) as im:
         assert im.size[0] > 7 * 64
+    with Image.open(hero) as im:  # 3 meshes x (paper, line, wash)
+        assert 3 * 64 < im.size[0] < 4 * 64 + 200 and 3 * 64 < im.size[1]
+    code, _, err = run(capsys, "demo", "--size", "64", "-o", str(out), "-q")
+    assert code == 1 and "exists" in err  # no --force: nothing overwritten
 
 
 @gl
@@ -387,6 +391,7 @@ def test_make_demo_output_exists(tmp_path):
     out = subprocess.run(["make", "demo"], cwd=REPO, capture_output=True, text=True, timeout=900)
     assert out.returncode == 0, out.stdout[-2000:] + out.stderr[-2000:]
     assert (REPO / "out" / "demo_compare.png").is_file()
+    assert (REPO / "out" / "demo_styles.png").is_file()
     assert "demo_compare.png" in out.stdout
 
 

@@ -3,10 +3,11 @@
 Each image is made with the same inkedu calls as the notebook's key cell, so
 the README's "Tutorials" section shows what the reader will see::
 
-    .venv/bin/python tools/screenshots.py            # all five, 256 px panels
+    .venv/bin/python tools/screenshots.py            # all, 256 px panels
     .venv/bin/python tools/screenshots.py --size 192 --only 3
 
-Writes ``docs/img/01_cartoon_shading.png`` … ``docs/img/05_your_mesh_and_figures.png``.
+Writes ``docs/img/hero.png`` (the README's top figure, as ``inkedu demo`` makes it) and
+``docs/img/01_cartoon_shading.png`` … ``docs/img/06_ink_wash.png``.
 """
 
 from __future__ import annotations
@@ -70,12 +71,34 @@ def nb5_figures(size):
                            title="5 · your mesh, exported with inkedu.figures")
 
 
+def hero(size):
+    """The README's hero figure: what ``inkedu demo`` writes as ``out/demo_styles.png``."""
+    from inkedu.cli import DEMO_HERO_MESHES, DEMO_HERO_STYLES
+
+    return figures.compare(list(DEMO_HERO_MESHES), modes=["radial"], styles=list(DEMO_HERO_STYLES),
+                           size=size, title="inkedu · the paper's method, pen and ink, ink wash")
+
+
+def nb6_wash(size):
+    """Notebook 6: from line to wash, one effect at a time."""
+    rock = inkedu.data.load("rock")
+    steps = {"line": {}, "+ wash of form": dict(style="wash", bleed=0.0, edge_darkening=0.0, dry_brush=0.0,
+                                                 paper_grain=0.0, far_pale=0.0),
+             "+ paper, bleed, dry brush": dict(style="wash", far_pale=0.0), "wash": dict(style="wash")}
+    cam = figures.camera_for(rock, (30, 15))
+    with figures.StillRenderer(size) as sr:
+        imgs = [sr.render(rock, "radial", cam, **kw)[0] for kw in steps.values()]
+    return figures.grid([imgs], [list(steps)], title="6 · ink wash: graded ink, paper, bleed, dry brush")
+
+
 SHOTS = {
+    "hero.png": hero,
     "01_cartoon_shading.png": nb1_cartoon,
     "02_ln_texture_mapping.png": nb2_pass1,
     "03_radial_curvature.png": nb3_radial,
     "04_curvature_modes.png": nb4_modes,
     "05_your_mesh_and_figures.png": nb5_figures,
+    "06_ink_wash.png": nb6_wash,
 }
 
 
@@ -87,7 +110,7 @@ def main(argv=None) -> int:
     args = ap.parse_args(argv)
     args.out.mkdir(parents=True, exist_ok=True)
     for name, make in SHOTS.items():
-        if args.only and int(name[:2]) not in args.only:
+        if args.only and (not name[:2].isdigit() or int(name[:2]) not in args.only):
             continue
         t0 = time.perf_counter()
         fig = make(args.size)

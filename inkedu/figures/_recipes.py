@@ -16,8 +16,8 @@ from ._stills import StillRenderer, warmup_modes
 
 def compare(meshes, modes=None, views=None, style=None,
             size=384, *, supersample=1, antialias=True, title=None, dpi=DEFAULT_DPI,
-            progress=None, warmup=True, up="y", **overrides):
-    """The same mesh(es) in several modes side by side (the paper's Figs. 9, 10).
+            progress=None, warmup=True, up="y", styles=None, **overrides):
+    """The same mesh(es) in several modes (or styles) side by side (the paper's Figs. 9, 10).
 
     Parameters
     ----------
@@ -35,6 +35,10 @@ def compare(meshes, modes=None, views=None, style=None,
         None: ``"line"``).
     size : int or (width, height)
         Pixel size of each panel.
+    styles : sequence of str, optional
+        Preset names for columns (``["paper", "line", "wash"]``): the columns
+        are then every style × mode, captioned ``"style · mode · N ms"``, and
+        ``style`` is not used.
     supersample : int
         Render at ``supersample`` times ``size`` and box-filter down.
     antialias : bool
@@ -79,7 +83,18 @@ def compare(meshes, modes=None, views=None, style=None,
     """
     modes = check_modes(_modes.CURVATURE_NAMES if modes is None else modes)
     w, h = check_size(size)
-    InkStyle.coerce(style).replace(**overrides)  # refuse a bad style before loading anything
+    if styles is not None:
+        if isinstance(styles, str):
+            styles = [x.strip() for x in styles.split(",") if x.strip()]
+        if not styles or not all(isinstance(x, str) for x in styles):
+            raise ParameterError("styles are preset names, e.g. ['paper', 'line', 'wash']")
+        for x in styles:
+            InkStyle.preset(x)
+        columns = [(st, m) for st in styles for m in modes]
+    else:
+        columns = [(style, m) for m in modes]
+    for st, _ in columns:
+        InkStyle.coerce(st).replace(**overrides)  # refuse a bad style before loading anything
     views = [None] if views is None else list(views)
     if not views:
         raise ParameterError("give at least one view")
@@ -89,7 +104,7 @@ def compare(meshes, modes=None, views=None, style=None,
         camera_for(mesh, view, aspect=w / h, up=up)  # validate views before rendering anything
     many_views = len(views) > 1
     images, caps, labels = [], [], []
-    total = len(rows) * len(modes)
+    total = len(rows) * len(columns)
     bar = progress_bar(total, "rendering", auto_progress(progress, total, resolved))
     try:
         with StillRenderer(size, supersample, antialias) as sr:
@@ -97,14 +112,18 @@ def compare(meshes, modes=None, views=None, style=None,
             for mesh, label, view in rows:
                 cam = camera_for(mesh, view, aspect=w / h, up=up)
                 if warmup and id(mesh) not in warmed:
-                    for wmode in warmup_modes(modes):
-                        sr.render(mesh, wmode, cam, style, **overrides)
+                    for st in dict.fromkeys(c[0] for c in columns):
+                        for wmode in warmup_modes(modes):
+                            sr.render(mesh, wmode, cam, st, **overrides)
                     warmed.add(id(mesh))
                 row_imgs, row_caps = [], []
-                for mode in modes:
-                    img, ms = sr.render(mesh, mode, cam, style, **overrides)
+                for st, mode in columns:
+                    img, ms = sr.render(mesh, mode, cam, st, **overrides)
                     row_imgs.append(img)
-                    row_caps.append(caption(mode, style, ms, overrides=overrides))
+                    if styles is not None:
+                        row_caps.append(f"{st} · {mode} · {fmt_ms(ms)}")
+                    else:
+                        row_caps.append(caption(mode, st, ms, overrides=overrides))
                     bar.update(1)
                 images.append(row_imgs)
                 caps.append(row_caps)
