@@ -53,7 +53,9 @@ import numpy as np
 from _common import inkedu, load_average, shared_dir
 from scipy import ndimage
 
-DARK = 128
+# one definition of the look metrics, shared with the tutorials (notebook 6)
+from inkedu.teaching import DARK, contour_coverage, silhouette, tone_stats
+
 SMALL_BLOB = 10
 DEFAULT_MESHES = ("spot_tri_5k.obj", "blub_14k.obj", "wingnut_6k.obj", "hammer_60k.obj",
                   "nefertiti_lowres_70k.obj", "koala_100k.obj", "penguin_hr_27k.obj",
@@ -63,20 +65,6 @@ MODES = ("contour", *inkedu.modes.CURVATURE_NAMES)
 
 def grey(img):
     return np.asarray(img, dtype=np.float64).mean(axis=2)
-
-
-def silhouette(mask):
-    """Inner boundary of a boolean mask (mask pixels with a 4-neighbour outside)."""
-    er = ndimage.binary_erosion(mask, structure=ndimage.generate_binary_structure(2, 1), border_value=0)
-    return mask & ~er
-
-
-def contour_coverage(img, mask):
-    sil = silhouette(mask)
-    n = int(sil.sum())
-    if n == 0:
-        return float("nan")
-    return float((grey(img)[sil] < DARK).mean())
 
 
 def speckle(img, mask=None):
@@ -135,21 +123,6 @@ def precision(img, mask, near, radius=3.0, inside=3):
         return 0.0
     dist = ndimage.distance_transform_edt(~near)
     return float((dist[dark] <= radius).mean())
-
-
-def tone_stats(img, mask):
-    """Mid-tone share, distinct tones (bins of 32 holding >= 1 % of the object) and the paper's grey."""
-    g = grey(img)
-    obj = g[mask]
-    bg = g[~mask]
-    out = dict(mid=float("nan"), tones=float("nan"), bg=float("nan"), bg_sd=float("nan"))
-    if obj.size:
-        out["mid"] = float(((obj >= 64) & (obj <= 192)).mean())
-        hist = np.bincount(np.clip(obj // 32, 0, 7).astype(int), minlength=8) / obj.size
-        out["tones"] = float((hist >= 0.01).sum())
-    if bg.size:
-        out["bg"], out["bg_sd"] = float(bg.mean()), float(bg.std())
-    return out
 
 
 def sc_near_ink(img, sc, mask, radius=2.0, inside=0):

@@ -18,6 +18,11 @@ notebooks teach with:
   :func:`ridge_lines`, :func:`line_mask`, :func:`near_lines`, :func:`overlay`;
 * :func:`plot_radial_plane` (the paper's Fig. 6), :func:`sphere_ring`,
   :func:`time_per_view`, :func:`view_vectors`;
+* ink wash (notebook 6): the look metrics of ``bench/look.py``
+  (:func:`tone_stats`, :func:`contour_coverage`, :func:`look_table`),
+  Bousseau's :func:`density`, the five tones (:func:`tones_table`), the effects
+  one at a time (:func:`build_up`, :func:`steps_table`), :func:`hard_edged`,
+  :func:`near_and_far`, :func:`near_far_ink`;
 * :func:`copy_tutorials` — the series itself (``inkedu tutorials DIR``);
 * :func:`check` — a general self-check; each exercise's own check is in
   :mod:`inkedu.exercises`.
@@ -40,6 +45,9 @@ __all__ = [
     # lines and measurements
     "Lines", "isolines", "suggestive_lines", "ridge_lines", "line_mask", "near_lines", "near_lines_table",
     "overlay", "sphere_ring", "time_per_view", "view_vectors", "plot_radial_plane", "radial_curve", "torus_kr", "live",
+    # ink wash (notebook 6)
+    "DARK", "tone_stats", "contour_coverage", "silhouette", "look_table", "density", "FIVE_TONES", "TONE_NAMES",
+    "tones_table", "WASH_STEPS", "build_up", "steps_table", "hard_edged", "near_and_far", "near_far_ink",
     # the series
     "tutorials_dir", "tutorial_files", "copy_tutorials", "DEFAULT_TUTORIALS_DIR",
 ]
@@ -802,6 +810,23 @@ def copy_tutorials(dest=None, force=False) -> list:
 # -------------------------------------------------------------- exercises
 from ._lines import Lines, isolines, line_mask, near_lines, ridge_lines, suggestive_lines  # noqa: E402
 from ._raster import Raster, ink_numpy, project, rasterize  # noqa: E402
+from ._wash import (  # noqa: E402
+    DARK,
+    FIVE_TONES,
+    TONE_NAMES,
+    WASH_STEPS,
+    build_up,
+    contour_coverage,
+    density,
+    hard_edged,
+    look_table,
+    near_and_far,
+    near_far_ink,
+    silhouette,
+    steps_table,
+    tone_stats,
+    tones_table,
+)
 from .exercises import NotQuite  # noqa: E402
 
 
