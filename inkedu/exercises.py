@@ -504,3 +504,114 @@ def _figure_pdf(answer, panels=4):
     n = _pdf_images(data)
     if n != panels:
         raise NotQuite(f"{p.name} holds {n} rendered panels; two meshes in two modes make {panels}.")
+
+
+# ====================================================================== notebook 6
+def _far_pale_reference(c, z, far_pale):
+    """What the post pass (its NumPy reference) draws for ink ``c`` at depth ``z`` with only far_pale on.
+
+    ``c`` and ``z`` must be what the ink buffer can hold (``c = k/255``,
+    ``z = j/4095`` with ``j <= 4094``); the answer is the output grey / 255.
+    """
+    from .render import post_reference, program
+    from .style import InkStyle
+
+    st = InkStyle.preset("line").replace(far_pale=float(far_pale))  # paper white, ink black, nothing else
+    c8, z12 = int(round(255 * c)), int(round(4095 * z))
+    buf = np.array([[[c8, z12 >> 4, (z12 & 15) << 4, 32]]], dtype=np.uint8)
+    out = post_reference.apply(buf, program.post_state(st), program.paper_tile(st.paper_seed))
+    return float(out[0, 0, 0]) / 255.0
+
+
+#: (c, z, far_pale) on the ink buffer's grid: c = k/255, z = j/4095
+_FAR_PALE_INPUTS = [(c8 / 255, z12 / 4095, fp) for fp in (0.45, 1.0, 0.2)
+                    for c8, z12 in ((0, 0), (0, 3276), (51, 2048), (153, 4094), (255, 1024), (0, 4094))]
+
+
+@_exercise("far_pale", "06", "your far-pale formula",
+           "far_pale scales the amount of ink, 1 − c, by 1 − far_pale·z; the grey is 1 minus the ink that is left.",
+           probe=(0.0, 0.5, 0.45))
+def _far_pale(answer):
+    darker = [(c, z, fp) for c, z, fp in _FAR_PALE_INPUTS if 0 < c < 1 and z > 0]
+    vals = function_values(answer, "my_far_pale", darker)
+    if all(_close(v, c * (1 - fp * z), 0, 1.5 / 255) for v, (c, z, fp) in zip(vals, darker)):
+        raise NotQuite("with your formula a far pixel gets darker: you paled the paper fraction c, "
+                       "not the ink 1 − c.")
+    _compare_function(answer, "my_far_pale", _FAR_PALE_INPUTS, _far_pale_reference, rtol=0.0, atol=1.5 / 255,
+                      names=("c", "z", "far_pale"))
+
+
+#: what a wash-like preset must measure on the check's render (bench/look.py's goals for wash)
+WASH_GOALS = dict(mid=0.25, tones=5, bg=200.0, bg_sd=2.0)
+
+
+@_exercise("own_preset", "06", "the name of your registered preset",
+           "make it with InkStyle.preset('wash').replace(...), save it with .save(path), read it back with "
+           "InkStyle.load(path) and register that with InkStyle.register(name, style).")
+def _own_preset(answer, file=None, mesh=None, size=128, mode="radial", renderer=None):
+    from .errors import ParameterError
+    from .render.renderer import InkRenderer
+    from .style import InkStyle
+    from .teaching import tone_stats
+
+    if isinstance(answer, InkStyle):
+        raise NotQuite("my_preset should be the name you registered your style under (a string), not the "
+                       "InkStyle itself.")
+    if not isinstance(answer, str):
+        raise NotQuite(f"my_preset should be the name of your preset (a string), got {_kind(answer)}.")
+    builtin = InkStyle.presets(registered=False)
+    if answer in builtin:
+        raise NotQuite(f"{answer!r} is a built-in preset; register your own style under a new name.")
+    if answer not in InkStyle.presets():
+        raise NotQuite(f"no preset is registered as {answer!r} (registered: {', '.join(InkStyle.presets())}).")
+    style = InkStyle.preset(answer)
+    if file is None:
+        raise NotQuite("my_style_file is None: save your style (style.save(path)) and give the path it returns.")
+    if not isinstance(file, (str, Path)) and not hasattr(file, "__fspath__"):
+        raise NotQuite(f"my_style_file should be the path style.save returned, got {_kind(file)}.")
+    p = Path(file)
+    if not p.is_file():
+        raise NotQuite(f"there is no file at {p}.")
+    try:
+        saved = InkStyle.load(p)
+    except ParameterError as exc:
+        raise NotQuite(f"{p.name} cannot be read as a style: {exc}.") from None
+    if saved != style:
+        diff = sorted(saved.changes(style))
+        raise NotQuite(f"the file {p.name} holds a different style from the preset {answer!r} "
+                       f"(they differ in {', '.join(diff)}): save and register the same style.")
+    nearest = min(builtin, key=lambda b: len(style.changes(b)))
+    changed = sorted(style.changes(nearest))
+    if not changed:
+        raise NotQuite(f"your preset is the built-in {nearest!r} itself: change at least two fields to make it "
+                       "your own.")
+    if len(changed) < 2:
+        raise NotQuite(f"your preset differs from the built-in {nearest!r} only in {changed[0]}: change at least "
+                       "two fields to make it your own.")
+    if mesh is None:
+        from . import data
+
+        mesh = data.load("rock")
+    from .camera import orbit
+
+    own = renderer is None
+    r = InkRenderer(size, size) if own else renderer
+    try:
+        img, depth = r.render(mesh, mode=mode, camera=orbit(mesh, azimuth=30, elevation=15), style=style,
+                              return_depth=True)
+    finally:
+        if own:
+            r.close()
+    t = tone_stats(img, depth > 0)
+    g = WASH_GOALS
+    if t["bg"] < g["bg"]:
+        raise NotQuite(f"the paper of your preset is dark (mean grey {t['bg']:.0f} of 255); ink wash needs "
+                       f"paper of at least {g['bg']:.0f}.")
+    if t["bg_sd"] < g["bg_sd"]:
+        raise NotQuite("the paper of your preset is a flat fill; give it grain or relief (paper_grain, paper_relief).")
+    if t["mid"] < g["mid"]:
+        raise NotQuite(f"with your preset {t['mid']:.0%} of the object is mid-grey; ink wash needs at least "
+                       f"{g['mid']:.0%}: create greys first (wash, ramp_tones, softness, bleed).")
+    if t["tones"] < g["tones"]:
+        raise NotQuite(f"your preset shows {t['tones']:.0f} distinct tones; ink wash needs at least {g['tones']}: "
+                       "grade the ink (ramp_tones, softness, wash).")
