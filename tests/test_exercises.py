@@ -143,6 +143,29 @@ def _pdf_wrong(ctx):
             (42, "path")]
 
 
+def _far_pale_solution(c):
+    return lambda c, z, fp: 1 - (1 - c) * (1 - fp * z)
+
+
+def _preset_ctx(tmp, renderers):
+    from inkedu import InkStyle
+
+    mine = InkStyle.preset("wash").replace(paper_seed=7, bleed=1.0, bleed_px=6.0, far_pale=0.6)
+    path = mine.save(tmp / "my_wash.json")
+    InkStyle.register("my_wash", InkStyle.load(path))
+    InkStyle.register("someone_elses", InkStyle.preset("wash").replace(paper_seed=3, dry_brush=0.9))
+    rock = inkedu.data.load("rock")
+    return dict(file=path, mesh=rock, size=96, renderer=renderers(96), _style=mine)
+
+
+@pytest.fixture(autouse=True)
+def _registered_presets_are_forgotten(monkeypatch):
+    """InkStyle.register is process-wide: what an exercise registers is gone after each test."""
+    from inkedu import style
+
+    monkeypatch.setattr(style, "_PRESETS", dict(style._PRESETS))
+
+
 # ---------------------------------------------------------------- the table
 CASES = [
     Case("01", "c_at_60", lambda t, r: dict(coeffs=COEFFS),
@@ -210,6 +233,18 @@ CASES = [
     Case("05", "figure_pdf", _pdf_ctx,
          lambda c: c["_save"]({"my mesh": "sphere", "rock": "rock"}, ["mean", "max"], "two_meshes.pdf"),
          _pdf_wrong, gl=True),
+    Case("06", "far_pale", lambda t, r: {},
+         _far_pale_solution,
+         lambda c: [(lambda c, z, fp: c * (1 - fp * z), "paled the paper fraction"),
+                    (lambda c, z, fp: 1 - (1 - c) * (1 - fp), "is it really a formula"),
+                    (lambda c, z, fp: 1 - (1 - c) * fp * z, "not right"),
+                    (lambda c, z, fp: c + fp * z, "too large"),
+                    (lambda c, z: c, "raised"), (0.5, "function")]),
+    Case("06", "own_preset", _preset_ctx,
+         lambda c: "my_wash",
+         lambda c: [(c["_style"], "not the InkStyle itself"), (42, "a string"), ("wash", "built-in"),
+                    ("my_wahs", "no preset is registered"), ("someone_elses", "holds a different style")],
+         gl=True),
 ]
 
 
@@ -292,3 +327,51 @@ def test_answer_kinds_are_explained():
     with pytest.raises(NotQuite, match="returned None"):
         X.function_values(lambda s: None, "f", [(1.0,)])
     assert Path(inkedu.__file__).parent.joinpath("exercises.py").is_file()
+
+
+@pytest.mark.gl
+def test_own_preset_must_be_saved_changed_and_still_ink_wash(tmp_path, renderers):
+    """The preset check's other refusals, each with the file of the style it is about."""
+    from inkedu import InkStyle
+
+    rock = inkedu.data.load("rock")
+    kw = dict(mesh=rock, size=96, renderer=renderers(96))
+    wash = InkStyle.preset("wash")
+
+    def attempt(name, style, file=True):
+        path = style.save(tmp_path / f"{name}.json")
+        InkStyle.register(name, InkStyle.load(path))
+        with pytest.raises(NotQuite) as err:
+            X.check("own_preset", name, file=path if file is True else file, **kw)
+        msg = str(err.value)
+        assert "Hint:" in msg and "Traceback" not in msg
+        return msg
+
+    assert "built-in 'wash' itself" in attempt("copy", wash)
+    assert "only in paper_seed" in attempt("seed_only", wash.replace(paper_seed=5))
+    line_on_paper = InkStyle.preset("line").replace(paper=wash.paper, paper_grain=0.6, paper_relief=0.06)
+    assert "mid-grey" in attempt("line_on_paper", line_on_paper)
+    assert "paper of your preset is dark" in attempt("grey_paper", wash.replace(paper=0.6, paper_seed=3))
+    two_greys = dict(ramp_tones=(0, 0.45), wash_layers=1.0, softness=0.05, bleed=0.0, paper_grain=0.2, dry_brush=0.0,
+                     edge_darkening=0.0, far_pale=0.0, edge_lines=0.0)
+    assert "distinct tones" in attempt("few_tones", wash.replace(**two_greys))
+    assert "flat fill" in attempt("flat", wash.replace(paper_grain=0.0, paper_relief=0.0, bleed=0.0))
+    assert "is None" in attempt("no_file", wash.replace(paper_seed=3, bleed=1.0), file=None)
+    assert "no file at" in attempt("gone", wash.replace(paper_seed=3, bleed=1.0), file=tmp_path / "missing.json")
+    (tmp_path / "broken.json").write_text("{not json")
+    assert "cannot be read as a style" in attempt("junk", wash.replace(paper_seed=3, bleed=1.0),
+                                                   file=tmp_path / "broken.json")
+    assert "path" in attempt("number", wash.replace(paper_seed=3, bleed=1.0), file=3)
+    # and a preset made from xieyi counts as one's own too
+    path = InkStyle.preset("xieyi").replace(paper_seed=11, far_pale=0.5).save(tmp_path / "x.json")
+    InkStyle.register("my_xieyi", InkStyle.load(path))
+    assert X.check("own_preset", "my_xieyi", file=path, **kw)
+
+
+def test_far_pale_reference_is_the_post_pass():
+    """The far-pale check's reference is the post pass's NumPy reference, and it is the formula."""
+    from inkedu.exercises import _FAR_PALE_INPUTS, _far_pale_reference
+
+    for c, z, fp in _FAR_PALE_INPUTS:
+        assert _far_pale_reference(c, z, fp) == pytest.approx(1 - (1 - c) * (1 - fp * z), abs=0.6 / 255)
+    assert _far_pale_reference(0.0, 0.0, 1.0) == 0.0 and _far_pale_reference(1.0, 4094 / 4095, 1.0) == 1.0

@@ -36,7 +36,7 @@ ROOT = Path(__file__).resolve().parents[1]
 NB_DIR = tutorials_dir()
 NOTEBOOKS = sorted(NB_DIR.glob("[0-9][0-9]_*.ipynb"))
 EXPECTED = ["01_cartoon_shading", "02_ln_texture_mapping", "03_radial_curvature", "04_curvature_modes",
-            "05_your_mesh_and_figures"]
+            "05_your_mesh_and_figures", "06_ink_wash"]
 BUDGET_S = float(os.environ.get("INKEDU_NB_BUDGET_S", "240"))
 FAST_ENV = {"INKEDU_NB_FAST": "1", "INKEDU_NB_SIZE": os.environ.get("INKEDU_NB_SIZE", "128"),
             "MPLBACKEND": "module://matplotlib_inline.backend_inline"}

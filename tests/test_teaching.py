@@ -318,3 +318,79 @@ def test_the_wheel_ships_the_series():
     assert cfg["packages"]["find"].get("namespaces", True), "inkedu.tutorials has no __init__.py"
     for f in T.tutorial_files():
         assert f.suffix == ".py" or any(fnmatch(f.name, pat) for pat in patterns), f.name
+
+
+# ---------------------------------------------------------------- ink wash (notebook 6)
+def test_build_up_goes_from_line_to_the_preset_one_step_at_a_time():
+    for end in ("wash", "xieyi"):
+        built = T.build_up("line", end)
+        assert built[0] == ("line", InkStyle.preset("line")) and built[-1][1] == InkStyle.preset(end)
+        steps = dict(T.WASH_STEPS)
+        for (_, before), (label, after) in zip(built, built[1:]):
+            changed = set(after.changes(before))
+            assert changed and changed <= set(steps[label[2:]]), label
+    assert not InkStyle.preset("line").has_post and dict(T.build_up())["+ paper"].has_post
+    table = T.steps_table("line", "wash")
+    assert sorted(table.column("field")) == sorted(InkStyle.preset("wash").changes("line"))
+    assert all(table.column("origin"))
+    with pytest.raises(ParameterError, match="far_pale"):
+        T.build_up("line", "wash", steps=T.WASH_STEPS[:-1])
+
+
+def test_density_leaves_ink_and_paper_unchanged():
+    d = np.random.default_rng(1).uniform(0.0, 4.0, 50)
+    assert np.all(T.density(0.0, d) == 0.0) and np.all(T.density(1.0, d) == 1.0)
+    c = np.linspace(0.01, 0.99, 9)
+    np.testing.assert_allclose(T.density(c, 1.0), c)
+    assert np.all(T.density(c, 2.0) < c) and np.all(T.density(c, 0.5) > c)
+
+
+def test_tone_stats_and_contour_coverage_on_a_drawn_square():
+    img = np.full((40, 40, 3), 255, np.uint8)
+    mask = np.zeros((40, 40), bool)
+    mask[10:30, 10:30] = True
+    img[10:30, 10:20] = 150               # mid-grey half (not dark: >= 128)
+    img[10:30, 20:30] = 10                # dark half
+    img[0, 0] = 245
+    t = T.tone_stats(img, mask)
+    assert t["mid"] == 0.5 and t["tones"] == 2
+    assert t["bg"] == pytest.approx((1199 * 255 + 245) / 1200) and t["bg_sd"] > 0
+    sil = T.silhouette(mask)
+    assert sil.sum() == 4 * 19 and not sil[11:29, 11:29].any()
+    assert T.contour_coverage(img, mask) == pytest.approx(38 / 76)   # the dark half's 38 silhouette pixels
+    depth = np.where(mask, 2.5, 0.0)       # a depth image works as the mask
+    assert T.contour_coverage(img, depth) == T.contour_coverage(img, mask)
+    assert np.isnan(T.contour_coverage(img, np.zeros_like(mask)))
+    with pytest.raises(ParameterError, match="mask has shape"):
+        T.tone_stats(img, mask[:5])
+    table = T.look_table({"square": (img, mask)})
+    assert table.rows[0][1:3] == [0.5, 2]
+    tones = T.tones_table()
+    assert tones.column("grey (0..255, black ink on white)") == [0, 46, 97, 158, 209, 255]
+
+
+@pytest.mark.gl
+def test_crease_lines_ink_a_hard_edged_box(r):
+    import trimesh
+
+    box = T.hard_edged(trimesh.creation.box())
+    assert len(box.vertices) == 36 and len(box.faces) == 12
+    cam = orbit(box, azimuth=30, elevation=25)
+    cover = {}
+    for label, kw in (("line", {}), ("no lines", {"edge_lines": 0.0}), ("wash", {})):
+        style = "line" if label == "line" else "wash"
+        img, depth = r.render(box, mode="contour", camera=cam, style=style, return_depth=True, **kw)
+        cover[label] = T.contour_coverage(img, depth)
+    assert cover["wash"] >= 0.95 > cover["no lines"] and cover["line"] < 0.6, cover
+
+
+@pytest.mark.gl
+def test_near_and_far_spheres(r):
+    pair, cam = T.near_and_far()
+    pale = InkStyle.preset("line").replace(far_pale=0.45)
+    img, depth = r.render(pair, mode="contour", camera=cam, style=pale, return_depth=True)
+    near, far = T.near_far_ink(img, depth)
+    plain = T.near_far_ink(r.render(pair, mode="contour", camera=cam, style="line"), depth)
+    assert far < near and plain[1] > plain[0]
+    with pytest.raises(ParameterError, match="both halves"):
+        T.near_far_ink(img, np.zeros(depth.shape, bool))
