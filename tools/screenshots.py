@@ -3,10 +3,10 @@
 Each image is made with the same inkedu calls as the notebook's key cell, so
 the README's "Tutorials" section shows what the reader will see::
 
-    .venv/bin/python tools/screenshots.py            # all five, 256 px panels
+    .venv/bin/python tools/screenshots.py            # all six, 256 px panels
     .venv/bin/python tools/screenshots.py --size 192 --only 3
 
-Writes ``docs/img/01_cartoon_shading.png`` … ``docs/img/05_your_mesh_and_figures.png``.
+Writes ``docs/img/01_cartoon_shading.png`` … ``docs/img/06_ink_wash.png``.
 """
 
 from __future__ import annotations
@@ -70,12 +70,27 @@ def nb5_figures(size):
                            title="5 · your mesh, exported with inkedu.figures")
 
 
+def nb6_wash(size):
+    """Notebook 6: from line to wash, a few of the steps."""
+    from inkedu import teaching
+
+    rock = inkedu.data.load("rock")
+    cam = orbit(rock, azimuth=30, elevation=15)
+    steps = dict(teaching.build_up("line", "wash"))
+    shown = {"line": "line", "+ graded ink: five tones": "+ five tones", "+ wash of form": "+ wash of form",
+             "+ bleed": "+ paper, bleed", "+ far pale, near dark": "wash"}
+    with InkRenderer(size, size, antialias=True) as r:
+        imgs = [r.render(rock, mode="radial", camera=cam, style=steps[k]) for k in shown]
+    return figures.grid([imgs], [list(shown.values())], title="6 · ink wash: from line to wash, one effect at a time")
+
+
 SHOTS = {
     "01_cartoon_shading.png": nb1_cartoon,
     "02_ln_texture_mapping.png": nb2_pass1,
     "03_radial_curvature.png": nb3_radial,
     "04_curvature_modes.png": nb4_modes,
     "05_your_mesh_and_figures.png": nb5_figures,
+    "06_ink_wash.png": nb6_wash,
 }
 
 
