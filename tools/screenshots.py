@@ -80,15 +80,17 @@ def hero(size):
 
 
 def nb6_wash(size):
-    """Notebook 6: from line to wash, one effect at a time."""
+    """Notebook 6: from line to wash, a few of the steps."""
+    from inkedu import teaching
+
     rock = inkedu.data.load("rock")
-    steps = {"line": {}, "+ wash of form": dict(style="wash", bleed=0.0, edge_darkening=0.0, dry_brush=0.0,
-                                                 paper_grain=0.0, far_pale=0.0),
-             "+ paper, bleed, dry brush": dict(style="wash", far_pale=0.0), "wash": dict(style="wash")}
     cam = figures.camera_for(rock, (30, 15))
-    with figures.StillRenderer(size) as sr:
-        imgs = [sr.render(rock, "radial", cam, **kw)[0] for kw in steps.values()]
-    return figures.grid([imgs], [list(steps)], title="6 · ink wash: graded ink, paper, bleed, dry brush")
+    steps = dict(teaching.build_up("line", "wash"))
+    shown = {"line": "line", "+ graded ink: five tones": "+ five tones", "+ wash of form": "+ wash of form",
+             "+ bleed": "+ paper, bleed", "+ far pale, near dark": "wash"}
+    with InkRenderer(size, size, antialias=True) as r:
+        imgs = [r.render(rock, mode="radial", camera=cam, style=steps[k]) for k in shown]
+    return figures.grid([imgs], [list(shown.values())], title="6 · ink wash: from line to wash, one effect at a time")
 
 
 SHOTS = {
