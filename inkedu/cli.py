@@ -621,7 +621,7 @@ def _cmd_ramps(args) -> int:
     view = (args.azimuth, args.elevation) + ((args.distance,) if args.distance else ())
     fig = figures.ramp_gallery(args.mesh, None, args.mode, view, args.size,
                                supersample=args.supersample, antialias=args.antialias,
-                               progress=_progress(args), up=args.up, styles=args.styles)
+                               progress=_progress(args), up=args.up)
     return _save_figure(fig, out, args.dpi)
 
 
