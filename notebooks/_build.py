@@ -632,7 +632,10 @@ fig
     md(r"""
 ## The viewer: orbit, switch modes, edit the ramp
 
-Drag on the image to orbit (or use the sliders); pick a mode; edit the ink ramp:
+The viewer draws **in your browser**: `render="auto"` runs the same ink shaders on your
+computer's GPU with WebGL2, so orbiting runs at display rate and costs the server nothing
+(without WebGL2 it renders in the kernel instead and says so). Drag on the image to orbit
+(shift-drag pans, the wheel zooms; or use the sliders); pick a mode; edit the ink ramp:
 
 * **stroke width** — height of the black band (pass 1: silhouette width);
 * **softness** — the ink-to-paper transition; **tones** quantises it into grey levels;
@@ -640,8 +643,9 @@ Drag on the image to orbit (or use the sliders); pick a mode; edit the ink ramp:
 * **filter** — `linear` (GL_LINEAR, soft) or `nearest` (GL_NEAREST, hard).
 
 The ramp strip under the sliders is the texture column the renderer samples (ink at the left).
-The readout shows the render time. Renders are **throttled**: moving a slider quickly never
-queues up work, the viewer always draws the latest state.
+A slider sends only the new ramp texture or uniform to the browser; nothing is re-rendered on the
+server. `viewer.frame()` renders the same view in the kernel, `viewer.screenshot()` returns what
+your browser shows.
 """),
     code("""
 from inkedu.widgets import InkViewer
@@ -650,7 +654,7 @@ if inkedu.data.shared_mesh_path("koala_100k.obj") and not FAST:
     viewer_mesh = inkedu.load_mesh(inkedu.data.shared_mesh_path("koala_100k.obj"))
 else:
     viewer_mesh = inkedu.data.load("rock")
-viewer = InkViewer(viewer_mesh, mode="mean", width=SIZE, height=SIZE)
+viewer = InkViewer(viewer_mesh, mode="mean", width=SIZE, height=SIZE, render="auto")
 viewer
 """),
     md(r"""

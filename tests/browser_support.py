@@ -429,6 +429,27 @@ _JS_DOM_PROBLEMS = """
 }
 """
 
+_JS_KERNEL_EXEC = """
+async ({code, timeoutMs}) => {
+  const w = window.jupyterapp.shell.currentWidget;
+  const kernel = w.sessionContext.session && w.sessionContext.session.kernel;
+  if (!kernel) return {error: 'no kernel'};
+  const fut = kernel.requestExecute({code, silent: false, store_history: false, allow_stdin: false});
+  let out = '', error = null;
+  fut.onIOPub = (msg) => {
+    const t = msg.header.msg_type;
+    if (t === 'stream' && msg.content.name === 'stdout') out += msg.content.text;
+    else if (t === 'stream') out += msg.content.text;
+    else if (t === 'error') error = `${msg.content.ename}: ${msg.content.evalue}\\n` +
+                                    (msg.content.traceback || []).join('\\n');
+  };
+  const timer = new Promise((resolve) => setTimeout(() => resolve('timeout'), timeoutMs));
+  const done = await Promise.race([fut.done.then(() => 'done'), timer]);
+  if (done === 'timeout') return {error: `no reply within ${timeoutMs} ms`, out};
+  return {out, error};
+}
+"""
+
 _JS_IMG_INFO = """
 (img) => ({src: img.currentSrc || img.src, complete: img.complete,
            w: img.naturalWidth, h: img.naturalHeight})
@@ -627,6 +648,23 @@ class LabNotebook:
         self.screenshot("ran-all")
         return st
 
+    def kernel_exec(self, code: str, timeout_s: float = 120.0) -> str:
+        """Run ``code`` in the notebook's own kernel (same namespace as its cells) and return its stdout.
+
+        Goes through the page's kernel connection (``kernel.requestExecute``), so
+        its outputs are not added to the notebook. Raises :class:`HarnessError`
+        with the traceback when the code raises.
+        """
+        res = self.page.evaluate(_JS_KERNEL_EXEC, {"code": code, "timeoutMs": timeout(timeout_s) * 1000})
+        if res.get("error"):
+            raise HarnessError(f"kernel code failed:\n{code}\n--- error ---\n{res['error']}")
+        return res.get("out", "")
+
+    def kernel_json(self, expr: str, timeout_s: float = 120.0):
+        """The value of a Python expression in the notebook's kernel, through JSON."""
+        out = self.kernel_exec(f"import json as _j; print('\\x1e' + _j.dumps({expr}))", timeout_s)
+        return json.loads(out.rsplit("\x1e", 1)[-1])
+
     def error_outputs(self) -> list[dict]:
         return self.page.evaluate(_JS_RUN_STATE)["errors"]
 
@@ -738,6 +776,70 @@ class LabNotebook:
         finally:
             mouse.up()
         return moves
+
+    # -- the browser viewer (InkViewer(render="browser")): a WebGL2 canvas with el.inkeduView
+    def gl_view(self, css_class: str = "inkedu-viewer", timeout_s: float = 120.0):
+        """The host element of a browser-path viewer, once its JavaScript is running (``el.inkeduView``)."""
+        host = self.widget(css_class, timeout_s)
+        self._wait(f"the WebGL2 view in .{css_class}",
+                   lambda: (lambda ok: (bool(ok), ok))(host.evaluate("el => !!el.inkeduView")), timeout_s)
+        return host
+
+    @staticmethod
+    def is_gl_view(host) -> bool:
+        return bool(host.evaluate("el => !!(el.inkeduView || el.querySelector('canvas.inkedu-gl, .inkedu-gl'))"))
+
+    def gl_stats(self, host) -> dict:
+        """The view's counters: frames drawn, sequence number drawn, camera, errors (viewer.js ``stats()``)."""
+        return host.evaluate("el => el.inkeduView ? el.inkeduView.stats() : null")
+
+    def wait_gl(self, host, what: str, cond, timeout_s: float = 60.0) -> dict:
+        """Wait until ``cond(stats)`` holds for the view's stats; returns them."""
+        return self._wait(f"the canvas: {what}",
+                          lambda: (lambda st: (bool(st) and bool(cond(st)), st))(self.gl_stats(host)), timeout_s,
+                          interval_s=0.1)
+
+    def gl_grab(self, host):
+        """The canvas as drawn now (the view draws the current state, reads it back): (h, w, 3) uint8."""
+        import numpy as np
+        from PIL import Image
+
+        url = host.evaluate("el => el.inkeduView.grab()")
+        if not url:
+            raise HarnessError(f"the canvas has nothing to draw: {self.gl_stats(host)}\n{self.diagnostics()}")
+        data = base64.b64decode(url.partition(",")[2])
+        return np.asarray(Image.open(io.BytesIO(data)).convert("RGB"))
+
+    def gl_orbit_fps(self, host, duration_s: float = 3.0, radius_px: float | None = None) -> dict:
+        """Drag around a circle on the canvas for ``duration_s``; count the frames it drew meanwhile."""
+        import math
+
+        canvas = host.locator("canvas").first
+        canvas.scroll_into_view_if_needed()
+        box = canvas.bounding_box()
+        cx, cy = box["x"] + box["width"] / 2, box["y"] + box["height"] / 2
+        r = radius_px or 0.3 * min(box["width"], box["height"])
+        mouse = self.page.mouse
+        mouse.move(cx + r, cy)
+        mouse.down()
+        f0 = self.gl_stats(host)["frames"]
+        t0 = time.monotonic()
+        moves = 0
+        try:
+            while (t := time.monotonic() - t0) < duration_s:
+                a = 2 * math.pi * t / duration_s
+                mouse.move(cx + r * math.cos(a), cy + r * math.sin(a))
+                moves += 1
+                if (pause := 0.016 - (time.monotonic() - t0 - t)) > 0:
+                    time.sleep(pause)
+            f1 = self.gl_stats(host)["frames"]
+            secs = time.monotonic() - t0
+        finally:
+            mouse.up()
+        result = {"duration_s": secs, "frames": f1 - f0, "fps": (f1 - f0) / secs if secs > 0 else 0.0,
+                  "pointer_moves": moves, "moves_per_s": moves / secs if secs > 0 else 0.0}
+        self.note(f"gl orbit: {result}")
+        return result
 
     def orbit_fps(self, img, duration_s: float = 3.0, radius_px: float | None = None) -> dict:
         """Drag around a circle on ``img`` for ``duration_s``; count frames delivered meanwhile.

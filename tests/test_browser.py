@@ -30,6 +30,7 @@ import shutil
 import time
 from pathlib import Path
 
+import numpy as np
 import pytest
 from browser_support import (  # tests/ is on sys.path (pytest's rootdir-relative import mode)
     ARTIFACTS,
@@ -142,6 +143,13 @@ def _drive_viewer(nb: LabNotebook, *, orbit_s: float = 3.0) -> dict:
         )
         assert run["done"] == run["code"], f"not every code cell ran: {run}"
 
+        host = nb.widget(VIEWER_CLASS)
+        if nb.is_gl_view(host):  # InkViewer(render="browser" / "auto" with WebGL2): a canvas
+            out.update(_drive_gl_viewer(nb, host, orbit_s=orbit_s))
+            out["total_s"] = round(time.monotonic() - t0, 1)
+            out["steps"] = nb.log
+            write_report(nb.artifacts / "report.json", out)
+            return out
         img = nb.viewer_image(VIEWER_CLASS)
         first = nb.settled_frame(img)
         _assert_no_errors_shown(nb, "running all cells")
@@ -197,6 +205,53 @@ def _drive_viewer(nb: LabNotebook, *, orbit_s: float = 3.0) -> dict:
     out["total_s"] = round(time.monotonic() - t0, 1)
     out["steps"] = nb.log
     write_report(nb.artifacts / "report.json", out)
+    return out
+
+
+def _drive_gl_viewer(nb: LabNotebook, host, *, orbit_s: float) -> dict:
+    """The browser path (a WebGL2 canvas): the slider and a drag change the canvas; frames/s while orbiting."""
+    out: dict = {"path": "browser"}
+    host = nb.gl_view(VIEWER_CLASS)
+    first_stats = nb.wait_gl(host, "a first frame", lambda st: st["frames"] >= 1 and not st["error"])
+    first = nb.gl_grab(host)
+    out["image_size"] = f"{first.shape[1]}x{first.shape[0]}"
+    out["webgl"] = host.evaluate("el => el.inkeduView.info().renderer")
+    nb.screenshot("viewer", host)
+    _assert_no_errors_shown(nb, "running all cells")
+    assert first.std() > 1.0, "the viewer shows a blank canvas"
+
+    cell = nb.page.locator(".jp-Cell", has=nb.page.locator(f".{VIEWER_CLASS}")).first
+    slider = cell.locator(f".{STROKE_CLASS}").first
+    if not slider.count():
+        slider = nb.widget(STROKE_CLASS)
+    seq0 = first_stats["seqDrawn"]
+    before, after = nb.move_slider(slider)
+    out["stroke_width"] = [before, after]
+    assert before != after, f"the stroke-width slider did not move ({before!r})"
+    nb.wait_gl(host, "the new ramp", lambda st: st["seqDrawn"] != seq0)
+    time.sleep(0.5)  # the slider may send a few values: let the last one arrive
+    stroked = nb.gl_grab(host)
+    changed = float((np.abs(first.astype(int) - stroked.astype(int)).max(axis=2) > 24).mean())
+    out["stroke_changed"] = changed
+    assert changed >= MIN_CHANGED, f"moving stroke width {before} -> {after} did not change the canvas"
+    _assert_no_errors_shown(nb, f"moving the stroke-width slider {before} -> {after}")
+
+    canvas = host.locator("canvas").first
+    nb.drag(canvas, dx=0.25 * canvas.bounding_box()["width"], dy=0.1 * canvas.bounding_box()["height"],
+            duration_s=0.8)
+    orbited = nb.gl_grab(host)
+    changed = float((np.abs(stroked.astype(int) - orbited.astype(int)).max(axis=2) > 24).mean())
+    out["orbit_changed"] = changed
+    assert changed >= MIN_CHANGED, "dragging on the canvas did not change it"
+    _assert_no_errors_shown(nb, "dragging on the viewer")
+
+    fps = nb.gl_orbit_fps(host, duration_s=orbit_s)
+    out.update(fps=round(fps["fps"], 1), orbit_frames=fps["frames"], orbit_s=round(fps["duration_s"], 2),
+               pointer_moves_per_s=round(fps["moves_per_s"], 1), orbit=fps)
+    nb.screenshot("after-orbit")
+    out["stderr_outputs"] = _assert_no_errors_shown(nb, "orbiting for the frame rate")
+    errors = [c for c in nb.console if c.startswith(("error:", "pageerror:"))]
+    assert not errors, "JavaScript console errors:\n" + "\n".join(errors[-20:])
     return out
 
 

@@ -36,7 +36,7 @@ def renderer(r):
 def viewer(mesh, renderer):
     from inkedu.widgets import InkViewer
 
-    v = InkViewer(mesh, mode="mean", width=SIZE, height=SIZE, renderer=renderer)
+    v = InkViewer(mesh, mode="mean", width=SIZE, height=SIZE, renderer=renderer, render="kernel")
     yield v
     v.close()
 

@@ -36,12 +36,13 @@ import contextlib
 import ctypes
 import threading
 import types
-from pathlib import Path
 
 import numpy as np
 
 from ..errors import BackendError, InkeduError
 from .backend import ensure_backend
+from .webgl import SHADER_DIR as _SHADER_DIR
+from .webgl import with_defines
 
 __all__ = [
     "SHADER_DIR",
@@ -52,8 +53,8 @@ __all__ = [
     "gl_errors_as_backend_error",
 ]
 
-#: Where the ink GLSL files live.
-SHADER_DIR = Path(__file__).resolve().parent / "shaders"
+#: Where the ink GLSL files live (defined by :mod:`.webgl`, GL-free).
+SHADER_DIR = _SHADER_DIR
 
 #: Attribute location of the per-view buffer of the CPU path (pyrender uses
 #: 0–5 for position, normal, tangent, texcoord_0, texcoord_1, color_0 and 6–9
@@ -112,11 +113,9 @@ class InkShaderProgram:
 
     def source(self, name: str) -> str:
         text = (SHADER_DIR / name).read_text()
-        lines = text.splitlines()
-        if not lines or not lines[0].startswith("#version"):
+        if not text.startswith("#version"):
             raise BackendError(f"shader {name} must start with a #version line")
-        defs = [f"#define {k} {v}" for k, v in sorted(self.defines.items())]
-        return "\n".join([lines[0], *defs, *lines[1:]]) + "\n"
+        return with_defines(text, self.defines)
 
     def _add_to_context(self):
         GL = _gl()
