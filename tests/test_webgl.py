@@ -209,6 +209,72 @@ def test_browser_camera_matches_frame_state(bare_page):
     _report(camera_cases=len(cases), camera_worst_relative_error=worst)
 
 
+_SCENE_VERT = """#version 330 core
+layout(location = 0) in vec3 position;
+uniform mat4 M;
+uniform mat4 V;
+uniform mat4 P;
+void main() { gl_Position = P * V * M * vec4(position, 1.0); }
+"""
+_SCENE_FRAG = """#version 330 core
+uniform vec3 tint;
+out vec4 frag_color;
+void main() { frag_color = vec4(tint, 1.0); }
+"""
+_POST_VERT = """#version 330 core
+layout(location = 0) in vec2 position;
+out vec2 uv;
+void main() { uv = 0.5 * position + 0.5; gl_Position = vec4(position, 0.0, 1.0); }
+"""
+_POST_FRAG = """#version 330 core
+in vec2 uv;
+uniform sampler2D scene;
+uniform sampler2D scene_depth;
+uniform float strength;
+out vec4 frag_color;
+void main() {
+    vec3 c = texture(scene, uv).rgb;
+    float z = texture(scene_depth, uv).r;
+    frag_color = z < 1.0 ? vec4(mix(c, 1.0 - c, strength), 1.0) : vec4(0.0, 0.0, 1.0, 1.0);
+}
+"""
+
+
+def test_a_full_screen_pass_is_configuration(bare_page):
+    """viewer.js runs any pass list: a scene pass into an offscreen target, then a full-screen pass that
+    samples its colour and depth ("@scene", "@scene.depth") — the shape of the ink-wash post pass."""
+    from inkedu.render.webgl import to_webgl2
+
+    programs = {"scene": {"vertex": to_webgl2(_SCENE_VERT), "fragment": to_webgl2(_SCENE_FRAG)},
+                "post": {"vertex": to_webgl2(_POST_VERT), "fragment": to_webgl2(_POST_FRAG)}}
+    passes = [
+        {"name": "ink", "kind": "mesh", "program": "scene", "output": "scene", "cull": "none",
+         "uniforms": {"tint": [0.2, 0.6, 0.8]}, "textures": {}},
+        {"name": "post", "kind": "screen", "program": "post", "output": "screen", "uniforms": {"strength": 1.0},
+         "textures": {"scene": {"texture": "@scene", "unit": 0}, "scene_depth": {"texture": "@scene.depth",
+                                                                                 "unit": 1}}},
+    ]
+    got = bare_page.evaluate("""([programs, passes]) => {
+        const c = document.createElement('canvas'); c.width = 32; c.height = 32;
+        const g = new ink.InkGL(c);
+        const scene = {key: 't', n_vertices: 3, n_indices: 3, constants: {},
+                       attributes: [{name: 'position', location: 0, size: 3, offset: 0}],
+                       center: [0, 0, 0], radius: 1, distance0: 3, yfov: 0.5};
+        g.setMesh(scene, new Uint8Array(new Float32Array([-0.5, -0.5, 0, 0.5, -0.5, 0, 0, 0.5, 0]).buffer),
+                  new Uint8Array(new Uint32Array([0, 1, 2]).buffer));
+        const cam = ink.orbitCamera({azimuth: 0, elevation: 0, zoom: 1, pan: [0, 0, 0]}, scene, 1);
+        g.draw(passes, programs, cam, [1, 1, 1], 32, 32);
+        const px = g.readPixels(32, 32);
+        const at = (x, y) => Array.from(px.slice(4 * (y * 32 + x), 4 * (y * 32 + x) + 4));
+        const err = g.gl.getError();
+        g.dispose();
+        return {centre: at(16, 18), corner: at(0, 0), err};
+    }""", [programs, passes])
+    assert got["err"] == 0, got
+    assert got["centre"] == pytest.approx([204, 102, 51, 255], abs=1), got  # 1 - tint, from the target
+    assert got["corner"] == [0, 0, 255, 255], got  # depth 1 there: read from the depth target
+
+
 def test_clamp_camera_wraps_and_limits(bare_page):
     got = bare_page.evaluate("() => ink.clampCamera({azimuth: 190, elevation: 120, zoom: 9, pan: [3, 4, 0]},"
                              " {elevation: [-89, 89], zoom: [0.4, 2.5], pan: 2})")

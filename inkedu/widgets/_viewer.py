@@ -5,7 +5,7 @@ from __future__ import annotations
 import ipywidgets as W
 import numpy as np
 
-from ._browser import SCREENSHOT_TIMEOUT_S, BrowserPath
+from ._browser import BrowserPath
 from ._common import as_mesh, field_control, png_bytes, ramp_preview
 from ._kernel import KernelPath
 
@@ -422,7 +422,7 @@ class InkViewer(KernelPath, BrowserPath, W.VBox):
 
         return Image(data=png_bytes(self.frame()), format="png")
 
-    def screenshot(self, timeout: float = SCREENSHOT_TIMEOUT_S) -> np.ndarray:
+    def screenshot(self, timeout: float | None = None) -> np.ndarray:
         """What the reader sees: the canvas pixels, sent from the browser to the kernel.
 
         On the browser path the canvas is read back from WebGL2 (so a server
@@ -431,9 +431,9 @@ class InkViewer(KernelPath, BrowserPath, W.VBox):
 
         Parameters
         ----------
-        timeout : float
+        timeout : float, optional
             Seconds to wait for the browser when the view it sent last is not
-            the current one.
+            the current one (default 10).
 
         Returns
         -------
@@ -448,7 +448,9 @@ class InkViewer(KernelPath, BrowserPath, W.VBox):
         self._check_open()
         if self._path == "kernel":
             return self.frame().copy()
-        return self._browser_screenshot(float(timeout))
+        from . import _browser
+
+        return self._browser_screenshot(float(_browser.SCREENSHOT_TIMEOUT_S if timeout is None else timeout))
 
     def _on_change(self, change=None):
         self._dirty = True
