@@ -3,6 +3,9 @@
 #   make test   run the test suite (unit, render, notebooks, browser)
 # Each target bootstraps what it needs: Debian GL libraries (apt-get as root,
 # otherwise the exact command is printed) and a .venv with inkedu installed editable.
+# Without apt-get (macOS, other Linux) or with INKEDU_NO_APT=1 the Debian step
+# prints one line and is skipped.  Without make (Windows):
+#   python -m pip install -e ".[test]"; python -m inkedu demo; python -m pytest
 
 PYTHON ?= python3
 VENV   := .venv
@@ -10,12 +13,12 @@ PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.inkedu-installed
 PYTEST_ARGS ?=
 
-.PHONY: demo test lint lab bench sysdeps-gl sysdeps-browser venv data clean help
+.PHONY: demo test lint lab bench sysdeps-gl sysdeps-browser sysdeps-test venv data clean help
 
 help:
 	@echo "make demo    render a bundled mesh in every mode -> out/demo_compare.png"
 	@echo "make test    run all tests (installs what they need), after make lint"
-	@echo "make lint    ruff check of the package, tests, benchmarks, tools and notebooks"
+	@echo "make lint    ruff check of the package, tests, benchmarks and tools"
 	@echo "make lab     open JupyterLab on notebooks/"
 	@echo "make bench   curvature and renderer benchmarks (ratios against peers)"
 
@@ -24,6 +27,10 @@ sysdeps-gl:
 
 sysdeps-browser:
 	@tools/sysdeps.sh browser
+
+# everything the tests use: EGL/OSMesa, Chromium, Xvfb for the pyglet backend
+sysdeps-test:
+	@tools/sysdeps.sh gl browser xvfb
 
 $(STAMP): pyproject.toml
 	@test -x $(PY) || $(PYTHON) -m venv $(VENV)
@@ -42,7 +49,7 @@ demo: sysdeps-gl $(STAMP)
 lint: $(STAMP)
 	$(VENV)/bin/ruff check inkedu tests bench tools data
 
-test: sysdeps-gl sysdeps-browser $(STAMP) lint
+test: sysdeps-test $(STAMP) lint
 	@$(PY) -m pytest $(PYTEST_ARGS); rc=$$?; \
 	if [ $$rc -eq 5 ]; then echo "make test: pytest collected no tests"; exit 0; fi; exit $$rc
 

@@ -335,9 +335,9 @@ class InkStyle:
 
     # ------------------------------------------------------------------ presets
     @classmethod
-    def presets(cls) -> tuple[str, ...]:
-        """The names :meth:`preset` accepts."""
-        return tuple(_PRESETS)
+    def presets(cls, *, registered: bool = True) -> tuple[str, ...]:
+        """The names :meth:`preset` accepts (``registered=False``: the built-in ones only)."""
+        return tuple(n for n in _PRESETS if registered or n in _BUILTIN)
 
     @classmethod
     def preset(cls, name: str) -> InkStyle:

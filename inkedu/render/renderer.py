@@ -209,7 +209,7 @@ class InkRenderer:
 
     @property
     def backend(self) -> str:
-        """The GL platform in use (``"egl"`` or ``"osmesa"``)."""
+        """The GL platform in use (``"egl"``, ``"osmesa"`` or ``"pyglet"``)."""
         return self._session().backend
 
     @property

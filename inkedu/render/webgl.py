@@ -29,15 +29,15 @@ Examples
 from __future__ import annotations
 
 import re
-from pathlib import Path
 
 from ..errors import ParameterError
+from .backend import SHADER_DIR as _SHADER_DIR
 
 __all__ = ["SHADER_DIR", "ES_VERSION", "PRECISION", "UNSUPPORTED", "shader_text", "with_defines",
            "to_webgl2", "webgl2_program", "ink_variants"]
 
-#: Where the GLSL files live (the one shader source).
-SHADER_DIR = Path(__file__).resolve().parent / "shaders"
+#: Where the GLSL files live (the one shader source; :data:`inkedu.render.backend.SHADER_DIR`).
+SHADER_DIR = _SHADER_DIR
 
 #: The version line of the derived shaders.
 ES_VERSION = "#version 300 es"
@@ -77,9 +77,12 @@ def shader_text(name: str) -> str:
     return text
 
 
-def _define_lines(defines) -> list[str]:
+def _define_lines(defines, check: bool = False) -> list[str]:
     out = []
     for k, v in sorted(dict(defines or {}).items()):
+        if not check:  # the offscreen renderer's form: verbatim (its compiler reports bad ones)
+            out.append(f"#define {k} {v}")
+            continue
         if not re.fullmatch(r"[A-Za-z_]\w*", str(k)):
             raise ParameterError(f"{k!r} is not a preprocessor name")
         if isinstance(v, bool):
@@ -134,7 +137,7 @@ def to_webgl2(source: str, defines=None) -> str:
         if m:
             raise ParameterError(f"the shader uses {m.group(0).strip()!r}, which GLSL ES 3.00 (WebGL2) lacks; "
                                  f"use {instead}")
-    return "\n".join([ES_VERSION, *_define_lines(defines), *PRECISION, *body]) + "\n"
+    return "\n".join([ES_VERSION, *_define_lines(defines, check=True), *PRECISION, *body]) + "\n"
 
 
 def _strip_comments(text: str) -> str:
