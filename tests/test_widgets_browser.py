@@ -235,7 +235,14 @@ def test_frame_renders_the_browsers_view_in_the_kernel(viewer, rock, renderers):
                                       "source": "view-1"}})
     img = viewer.frame()
     assert viewer.render_count == 1
-    np.testing.assert_array_equal(img, renderers(SIZE).render(rock, **viewer.render_args()))
+    args = viewer.render_args()
+    np.testing.assert_array_equal(img, renderers(SIZE).render(rock, **args))
+    # inkedu.figures takes the same camera and style
+    from inkedu import figures
+
+    still, _ = figures.still(rock, args["mode"], viewer.camera, size=SIZE, style=args["style"], antialias=False,
+                             warmup=False)
+    np.testing.assert_array_equal(still, img)
 
 
 def test_the_browser_path_needs_no_opengl(tmp_path):
