@@ -128,7 +128,7 @@ class Camera:
         m[:3, 0], m[:3, 1], m[:3, 2], m[:3, 3] = x, y, z, self.position
         return m
 
-    def with_clip(self, znear: float, zfar: float) -> "Camera":
+    def with_clip(self, znear: float, zfar: float) -> Camera:
         """The same camera with other clip planes."""
         return Camera(self.position, self.target, self.up, self.yfov, znear, zfar)
 

@@ -308,7 +308,7 @@ class InkRamp(RampBase):
         return np.ascontiguousarray(np.round(rgb * 255.0).astype(np.uint8))
 
     @classmethod
-    def from_image(cls, source, filter: str = "linear", paper=None) -> "InkRamp":
+    def from_image(cls, source, filter: str = "linear", paper=None) -> InkRamp:
         """An ink ramp from a picture (path or array), e.g. a scanned brush ramp.
 
         Parameters
@@ -360,7 +360,7 @@ class InkRamp(RampBase):
         return self
 
     @classmethod
-    def toon(cls, n: int = 3, filter: str = "nearest", **kwargs) -> "ToonRamp":
+    def toon(cls, n: int = 3, filter: str = "nearest", **kwargs) -> ToonRamp:
         """Shortcut for :class:`ToonRamp` ``(levels=n, filter=filter, ...)``."""
         return ToonRamp(levels=n, filter=filter, **kwargs)
 

@@ -387,7 +387,6 @@ def viewer_nb(lab, request):
         seq = _kernel_seq(nb)
         _wait_drawn(nb, "first frame", lambda s: s["frames"] >= 1 and s["seqDrawn"] >= seq)
         yield nb
-        assert not _console_errors(nb.console), "JavaScript console errors:\n" + "\n".join(nb.console[-40:])
     finally:
         nb.screenshot("end")
         nb.close()
@@ -508,6 +507,14 @@ def test_ramp_slider_changes_the_canvas_with_zero_kernel_renders(lab, viewer_nb)
     assert renders == 0, f"{renders} kernel renders"
     share = _agreement(after, _reference(lab, nb, "args-ramp.pkl"))
     assert share >= MIN_AGREEMENT, share
+
+
+@pytest.mark.browser
+def test_no_javascript_console_errors(viewer_nb):
+    """After loading, drawing, dragging, panning, sliders and screenshots: no error in the console."""
+    errors = _console_errors(viewer_nb.console)
+    assert not errors, "JavaScript console errors:\n" + "\n".join(errors[-40:])
+    assert _stats(viewer_nb)["error"] is None
 
 
 @pytest.mark.browser

@@ -98,7 +98,8 @@ def run(vertices, faces, progress=None):
             E = F.face_edges(*F.corner_positions(px, py, pz, fT))
             ff = T.face_frames(*E)
             u1, v1, u2, v2, nt, nb = T.corner_rotations(
-                ff, np.take(nx, fT), np.take(ny, fT), np.take(nz, fT), np.take(ux, fT), np.take(uy, fT), np.take(uz, fT), (vx, vy, vz), fT)
+                ff, np.take(nx, fT), np.take(ny, fT), np.take(nz, fT),
+                np.take(ux, fT), np.take(uy, fT), np.take(uz, fT), (vx, vy, vz), fT)
             efg, ok = T.fit_face_curvature(ff, nt, nb)
             wt = corner_area[:, s:e] * np.take(inv_pa, fT)
             if not ok.all():
