@@ -587,7 +587,13 @@ class LabNotebook:
 
         def check():
             self._accept_dialogs()
-            st = self.page.evaluate(_JS_KERNEL_STATE, self.path)
+            try:
+                st = self.page.evaluate(_JS_KERNEL_STATE, self.path)
+            except Exception as exc:  # the page is still navigating (JupyterLab's ?reset redirect)
+                if "context was destroyed" not in str(exc) and "navigat" not in str(exc):
+                    raise
+                since[0] = None
+                return (False, {"stage": "navigating"})
             ok = (st.get("stage") == "kernel" and st.get("ready") and st.get("connection") == "connected"
                   and st.get("status") == "idle")
             if not ok:
