@@ -510,6 +510,32 @@ def test_ramp_slider_changes_the_canvas_with_zero_kernel_renders(lab, viewer_nb)
 
 
 @pytest.mark.browser
+def test_keys_and_wheel_move_the_camera(viewer_nb):
+    nb = viewer_nb
+    host = _host(nb)
+    canvas = host.locator("canvas")
+    c0 = _stats(nb)["camera"]
+    canvas.focus()
+    nb.page.keyboard.press("ArrowLeft")
+    nb.page.keyboard.press("ArrowUp")
+    st = _wait_drawn(nb, "the keys' orbit", lambda s: s["camera"]["elevation"] != c0["elevation"])
+    assert st["camera"]["azimuth"] == pytest.approx(c0["azimuth"] - 5)
+    assert st["camera"]["elevation"] == pytest.approx(min(89, c0["elevation"] + 5))
+    box = canvas.bounding_box()
+    nb.page.mouse.move(box["x"] + box["width"] / 2, box["y"] + box["height"] / 2)
+    nb.page.mouse.wheel(0, 300)
+    st = _wait_drawn(nb, "the wheel's zoom", lambda s: s["camera"]["zoom"] > c0["zoom"])
+    assert st["camera"]["zoom"] == pytest.approx(c0["zoom"] * math.exp(0.3), rel=0.05)
+    deadline = time.monotonic() + timeout(20)
+    while time.monotonic() < deadline and nb.kernel_json("viewer.zoom.value") != st["camera"]["zoom"]:
+        time.sleep(0.2)
+    assert nb.kernel_json("[viewer.azimuth.value, viewer.elevation.value, viewer.zoom.value]") == [
+        st["camera"]["azimuth"], st["camera"]["elevation"], st["camera"]["zoom"]]
+    nb.page.keyboard.press("0")  # back home
+    _wait_drawn(nb, "the reset", lambda s: s["camera"]["zoom"] == 1 and not any(s["camera"]["pan"]))
+
+
+@pytest.mark.browser
 def test_no_javascript_console_errors(viewer_nb):
     """After loading, drawing, dragging, panning, sliders and screenshots: no error in the console."""
     errors = _console_errors(viewer_nb.console)
