@@ -81,6 +81,7 @@ from contextlib import ExitStack
 from pathlib import Path
 
 from .errors import InkeduError, ParameterError
+from .io import atomic_path, is_partial
 
 __all__ = [
     "MANIFEST_COLUMNS",
@@ -104,7 +105,6 @@ DEFAULT_VIEW = (30.0, 20.0)
 _MANIFEST_NAMES = {"csv": "manifest.csv", "parquet": "manifest.parquet"}
 _PROGRESS_TOPIC = "inkedu-batch-progress"
 _MAX_PIXELS = 8192
-_TMP_MARK = ".partial"
 _MANIFEST_EVERY_S = 5.0
 
 
@@ -483,28 +483,6 @@ def _folders(sources, taken: dict[str, str]) -> dict[str, str]:
 # --------------------------------------------------------------------------
 # files
 # --------------------------------------------------------------------------
-def _write_atomically(path: Path, write) -> Path:
-    """Call ``write(tmp)`` for a temporary file beside ``path``, then rename it to ``path``.
-
-    The temporary name keeps the suffix (writers pick the format from it)
-    and starts with a dot: ``.<stem>.<random>.partial<suffix>``.  On any
-    error the temporary file is removed and the error raised again.
-    (To be replaced by ``inkedu.io.atomic_write``.)
-    """
-    path = Path(path)
-    tmp = path.with_name(f".{path.stem}.{os.getpid()}-{secrets.token_hex(4)}{_TMP_MARK}{path.suffix}")
-    try:
-        write(tmp)
-        os.replace(tmp, path)
-    except BaseException:
-        try:
-            tmp.unlink()
-        except OSError:
-            pass
-        raise
-    return path
-
-
 def _remove_stale_temporaries(folder: Path) -> None:
     """Delete temporary files an interrupted (killed) run left in ``folder``."""
     try:
@@ -512,7 +490,7 @@ def _remove_stale_temporaries(folder: Path) -> None:
     except OSError:
         return
     for e in entries:
-        if e.name.startswith(".") and _TMP_MARK + "." in e.name and e.is_file(follow_symlinks=False):
+        if is_partial(e.name) and e.is_file(follow_symlinks=False):
             try:
                 os.unlink(e.path)
             except OSError:
@@ -606,7 +584,8 @@ def _write_manifest(out: Path, rows, fmt: str) -> Path:
 
         def write(tmp):
             pq.write_table(table, tmp)
-    _write_atomically(path, write)
+    with atomic_path(path) as tmp:
+        write(tmp)
     for other in _MANIFEST_NAMES.values():  # one manifest per folder
         if other != path.name and (out / other).exists():
             (out / other).unlink()
@@ -699,7 +678,7 @@ def _render_mesh_job(job: dict) -> list[dict]:
             pixels = _render_image(renderer, mesh, img["mode"], cam, img["style"])
             path = out / img["image"]
             path.parent.mkdir(parents=True, exist_ok=True)
-            _write_atomically(path, lambda tmp, px=pixels: figures.save_image(px, tmp))
+            figures.save_image(pixels, path)  # atomic (inkedu.io)
             status, error = "ok", ""
         except Exception as exc:  # noqa: BLE001
             status, error = "failed", _error_text(exc)

@@ -46,7 +46,7 @@ import numpy as np
 
 from .errors import ParameterError
 
-__all__ = ["InkRamp", "ToonRamp", "RampBase", "FILTERS", "as_color"]
+__all__ = ["FILTERS", "MAX_TEXTURE_SIZE", "InkRamp", "ToonRamp", "RampBase", "as_color"]
 
 #: Texture filters a ramp may ask for (OpenGL ``GL_LINEAR`` / ``GL_NEAREST``).
 FILTERS = ("linear", "nearest")
@@ -85,6 +85,85 @@ def _fraction(value, name, lo=0.0, hi=1.0, open_lo=False) -> float:
     if not np.isfinite(x) or x < lo or x > hi or (open_lo and x == lo):
         raise ParameterError(f"{name} must be a number in {'(' if open_lo else '['}{lo}, {hi}], got {value!r}")
     return x
+
+
+#: Longest side of a ramp image: OpenGL 4.1 and later guarantee textures of
+#: at least 16384 texels per side (Mesa's llvmpipe allows exactly that), so
+#: a larger picture is refused here, in one line, before GL sees it.
+MAX_TEXTURE_SIZE = 16384
+
+
+def _check_ramp_size(h, w, what):
+    if h < 1 or w < 1:
+        raise ParameterError(f"{what} is empty ({h} x {w} pixels)")
+    if h > MAX_TEXTURE_SIZE or w > MAX_TEXTURE_SIZE:
+        raise ParameterError(
+            f"{what} is {w} x {h} pixels; a ramp texture may be at most {MAX_TEXTURE_SIZE} "
+            f"pixels on a side (what OpenGL guarantees) - scale it down (a few hundred rows are plenty)")
+
+
+def _read_ramp_image(path) -> np.ndarray:
+    """A ramp file as an (h, w, 3) uint8 array, read at its real bit depth."""
+    from PIL import Image
+
+    try:
+        im = Image.open(path)
+    except (OSError, ValueError, Image.DecompressionBombError) as exc:
+        raise ParameterError(f"cannot read a ramp image from {path!s}: {exc}") from None
+    with im:
+        _check_ramp_size(im.height, im.width, f"the ramp image {path!s}")
+        try:
+            if im.mode in ("I;16", "I;16L", "I;16B", "I;16N", "I", "F"):
+                # 16-bit and float pictures: keep their depth (convert("RGB") clips them)
+                arr = np.asarray(im)
+                if im.mode == "I" and arr.size and (arr.min() < 0 or arr.max() > 65535):
+                    raise ParameterError(
+                        f"the ramp image {path!s} holds 32-bit integers outside 0..65535; "
+                        "save it as an 8-bit, 16-bit or float picture")
+                if im.mode != "F":
+                    arr = arr.astype(np.uint16)
+            else:
+                arr = np.asarray(im.convert("RGB"))
+        except (OSError, ValueError, SyntaxError, Image.DecompressionBombError) as exc:
+            if isinstance(exc, ParameterError):
+                raise
+            raise ParameterError(f"cannot read a ramp image from {path!s}: {exc}") from None
+    return _as_ramp_array(arr, f"the ramp image {path!s}")
+
+
+def _as_ramp_array(source, what="a ramp image") -> np.ndarray:
+    """Any supported picture array as (h, w, 3) uint8 (see :meth:`InkRamp.from_image`)."""
+    try:
+        arr = np.asarray(source)
+    except (TypeError, ValueError) as exc:
+        raise ParameterError(f"{what} must be an array of numbers ({exc})") from None
+    if arr.dtype == object or arr.dtype.kind not in "uif":
+        raise ParameterError(
+            f"{what} must hold numbers (uint8 0..255, uint16 0..65535 or float 0..1), "
+            f"got dtype {arr.dtype}")
+    if arr.ndim == 2:
+        arr = arr[..., None]
+    if arr.ndim != 3 or arr.shape[2] not in (1, 3, 4):
+        raise ParameterError(f"a ramp image must be (h, w), (h, w, 3) or (h, w, 4); got {np.shape(source)}")
+    _check_ramp_size(arr.shape[0], arr.shape[1], what)
+    arr = arr[..., :3]
+    if arr.dtype.kind == "f":
+        if not np.all(np.isfinite(arr)):
+            raise ParameterError(f"{what} has NaN or infinite values")
+        out = np.round(np.clip(arr, 0.0, 1.0) * 255.0).astype(np.uint8)
+    elif arr.dtype == np.uint8:
+        out = arr
+    elif arr.dtype == np.uint16:
+        out = np.round(arr.astype(np.float64) * (255.0 / 65535.0)).astype(np.uint8)
+    else:
+        if arr.size and (arr.min() < 0 or arr.max() > 255):
+            raise ParameterError(
+                f"{what}: integer values must lie in 0..255 (or be uint16 0..65535), "
+                f"found {arr.min()}..{arr.max()}")
+        out = arr.astype(np.uint8)
+    if out.shape[2] == 1:
+        out = np.repeat(out, 3, axis=2)
+    return np.ascontiguousarray(out)
 
 
 def _sample_texture(tex: np.ndarray, u, v, filter: str) -> np.ndarray:
@@ -218,6 +297,22 @@ class InkRamp(RampBase):
         (0 = none).
     seed : int
         Seed of the grain pattern.
+    wash : float in [0, 1]
+        Ink of a light wash above the stroke (grey interiors): the paper
+        fraction ``p(v)`` of the stroke profile is multiplied by
+        ``1 - wash·(1 - v)^wash_falloff``, so the ramp greys toward its
+        stroke end and is paper only at ``v = 1``. In pass 1 (``v = n·v``)
+        this is a wash of form: light where the surface faces the eye,
+        darker toward the silhouette. 0 (default): no wash, the paper's
+        Fig. 4 texture.
+    wash_falloff : float in [0.1, 8]
+        Exponent of ``(1 - v)``: larger values keep the wash nearer the
+        stroke end.
+    layers : float in [0, 1]
+        With ``tones``: how far the wash, too, snaps down to the tone levels
+        (``p += layers·(q(p) - p)``, ``q`` the quantised paper fraction): flat
+        layered washes (积墨) rather than a smooth gradient. 0: only the
+        stroke transition is quantised.
     filter : {"linear", "nearest"}
         Texture filter: ``"linear"`` (the paper's ``GL_LINEAR``, soft strokes)
         or ``"nearest"`` (hard toon-like edges).
@@ -243,11 +338,15 @@ class InkRamp(RampBase):
 
     def __init__(self, stroke_width: float = 0.22, softness: float = 0.12, tones=None,
                  paper=1.0, ink=0.0, pale: float = 0.7, grain: float = 0.0, seed: int = 0,
-                 filter: str = "linear", size=(256, 32)):
+                 filter: str = "linear", size=(256, 32), wash: float = 0.0, wash_falloff: float = 1.0,
+                 layers: float = 0.0):
         self.stroke_width = _fraction(stroke_width, "stroke_width")
         self.softness = _fraction(softness, "softness")
         self.pale = _fraction(pale, "pale")
         self.grain = _fraction(grain, "grain")
+        self.wash = _fraction(wash, "wash")
+        self.wash_falloff = _fraction(wash_falloff, "wash_falloff", 0.1, 8.0)
+        self.layers = _fraction(layers, "layers")
         self.filter = _check_filter(filter)
         self.paper_rgb = as_color(paper, "paper")
         self.ink_rgb = as_color(ink, "ink")
@@ -287,16 +386,23 @@ class InkRamp(RampBase):
         else:
             x = np.clip((v - sw) / soft, 0.0, 1.0)
             p = x * x * (3.0 - 2.0 * x)
-        if self.tones is not None:
-            levels = np.asarray(self.tones)
-            idx = np.clip(np.searchsorted(levels, p, side="right") - 1, 0, len(levels) - 1)
-            p = np.where(p >= 1.0, 1.0, levels[idx])
-        return p
+        return self._quantise(p)
+
+    def _quantise(self, p):
+        if self.tones is None:
+            return p
+        levels = np.asarray(self.tones)
+        idx = np.clip(np.searchsorted(levels, p, side="right") - 1, 0, len(levels) - 1)
+        return np.where(p >= 1.0, 1.0, levels[idx])
 
     def _build(self, h, w) -> np.ndarray:
         v = (np.arange(h) + 0.5) / h
         u = np.arange(w) / (w - 1) if w > 1 else np.zeros(1)  # first column u=0, last u=1
         p = self.profile(v)[:, None]  # (h, 1) paper fraction
+        if self.wash > 0:  # a grey interior: ink over ink, paper fractions multiply
+            p = p * (1.0 - self.wash * (1.0 - v[:, None]) ** self.wash_falloff)
+            if self.layers > 0:
+                p = p + self.layers * (self._quantise(p) - p)
         ink_amount = (1.0 - p) * (1.0 - self.pale * u[None, :])  # (h, w)
         if self.grain > 0:
             rng = np.random.default_rng(self.seed)
@@ -314,9 +420,12 @@ class InkRamp(RampBase):
         Parameters
         ----------
         source : str, Path or array_like
-            Image file or (h, w) / (h, w, 3|4) array (uint8 0..255 or float
-            0..1), oriented for display: top row is ``v = 1`` (paper), bottom
-            row ``v = 0`` (ink), as :meth:`image` returns.
+            Image file or (h, w) / (h, w, 3|4) array, oriented for display:
+            top row is ``v = 1`` (paper), bottom row ``v = 0`` (ink), as
+            :meth:`image` returns.  Values are read at their real depth:
+            ``uint8`` 0..255, ``uint16`` 0..65535 (16-bit PNG/TIFF), float
+            0..1 (float TIFF; NaN/inf refused, others clipped), other integer
+            types 0..255.  The texture itself is 8-bit (what GL samples).
         filter : {"linear", "nearest"}
         paper : colour, optional
             The background colour; default: the top-left texel.
@@ -324,34 +433,24 @@ class InkRamp(RampBase):
         Returns
         -------
         InkRamp
-        """
-        if isinstance(source, (str, Path)):
-            from PIL import Image
 
-            try:
-                with Image.open(source) as im:
-                    arr = np.asarray(im.convert("RGB"))
-            except (OSError, ValueError) as exc:
-                raise ParameterError(f"cannot read a ramp image from {source!s}: {exc}") from exc
-        else:
-            arr = np.asarray(source)
-        if arr.ndim == 2:
-            arr = np.repeat(arr[..., None], 3, axis=2)
-        if arr.ndim != 3 or arr.shape[2] not in (3, 4) or arr.shape[0] < 1 or arr.shape[1] < 1:
-            raise ParameterError(f"a ramp image must be (h, w), (h, w, 3) or (h, w, 4); got {arr.shape}")
-        arr = arr[..., :3]
-        if np.issubdtype(arr.dtype, np.floating):
-            if not np.all(np.isfinite(arr)):
-                raise ParameterError("ramp image has NaN or infinite values")
-            arr = np.round(np.clip(arr, 0.0, 1.0) * 255.0).astype(np.uint8)
-        elif arr.dtype != np.uint8:
-            arr = np.clip(arr, 0, 255).astype(np.uint8)
+        Raises
+        ------
+        ParameterError
+            Unreadable file, wrong shape or value type (e.g. an object
+            array), integers out of range, or a side longer than
+            ``MAX_TEXTURE_SIZE`` (more than GL is sure to accept).
+        """
+        arr = _read_ramp_image(source) if isinstance(source, (str, Path)) else _as_ramp_array(source)
         self = cls.__new__(cls)
         self.stroke_width = float("nan")
         self.softness = float("nan")
         self.tones = None
         self.pale = 0.0
         self.grain = 0.0
+        self.wash = 0.0
+        self.wash_falloff = 1.0
+        self.layers = 0.0
         self.seed = 0
         self.filter = _check_filter(filter)
         self._texture = np.ascontiguousarray(arr[::-1])
@@ -367,8 +466,9 @@ class InkRamp(RampBase):
     def __repr__(self):
         if np.isnan(self.stroke_width):
             return f"InkRamp.from_image(<{self.shape[0]}x{self.shape[1]}>, filter={self.filter!r})"
+        wash = f", wash={self.wash:g}" if self.wash > 0 else ""
         return (f"InkRamp(stroke_width={self.stroke_width:g}, softness={self.softness:g}, "
-                f"tones={None if self.tones is None else len(self.tones)}, filter={self.filter!r})")
+                f"tones={None if self.tones is None else len(self.tones)}{wash}, filter={self.filter!r})")
 
 
 class ToonRamp(RampBase):

@@ -112,22 +112,13 @@ def test_views_names_and_parameter_errors():
         batch.render_collection(["torus"], "/nonexistent/x", styles=["line", "nope"])
 
 
-def test_write_atomically_leaves_no_partial_file(tmp_path):
-    target = tmp_path / "img.png"
-
-    def half_then_fail(tmp):
-        Path(tmp).write_bytes(b"\x89PNG half")
-        raise OSError("disk full")
-
-    with pytest.raises(OSError, match="disk full"):
-        batch._write_atomically(target, half_then_fail)
-    assert list(tmp_path.iterdir()) == []
-    batch._write_atomically(target, lambda tmp: Path(tmp).write_bytes(b"whole"))
-    assert [p.name for p in tmp_path.iterdir()] == ["img.png"] and target.read_bytes() == b"whole"
-    # what a killed process leaves behind is removed before the next run writes there
+def test_stale_temporaries_of_a_killed_run_are_removed(tmp_path):
+    """What a killed process leaves (inkedu.io's .NAME.<random>.partial.SUFFIX) goes before a rerun writes."""
+    (tmp_path / "img.png").write_bytes(b"whole")
     (tmp_path / ".img.123-abcd.partial.png").write_bytes(b"half")
+    (tmp_path / ".hidden.png").write_bytes(b"not ours")
     batch._remove_stale_temporaries(tmp_path)
-    assert [p.name for p in tmp_path.iterdir()] == ["img.png"]
+    assert sorted(p.name for p in tmp_path.iterdir()) == [".hidden.png", "img.png"]
 
 
 def _some_rows():
