@@ -47,7 +47,7 @@ from browser_support import (
 )
 
 import inkedu
-from inkedu.render.webgl import ink_variants, webgl2_program
+from inkedu.render.webgl import all_programs, ink_variants, post_variants, webgl2_program
 
 pytestmark = pytest.mark.webgl
 
@@ -132,8 +132,7 @@ def test_every_derived_shader_variant_compiles_in_webgl2(bare_page):
                               " return [gl.getParameter(gl.VERSION), e ? gl.getParameter(e.UNMASKED_RENDERER_WEBGL)"
                               " : gl.getParameter(gl.RENDERER)]; }")
     assert info[0].startswith("WebGL 2.0"), info
-    programs = [webgl2_program("ink.vert", "ink.frag", d) for d in ink_variants()]
-    programs.append(webgl2_program("outline.vert", "outline.frag", {}))
+    programs = all_programs()
     results = bare_page.evaluate("""(progs) => progs.map(p => {
         try { const r = ink.compileProgram(gl, p.vertex, p.fragment);
               const names = Object.keys(r.uniforms); gl.deleteProgram(r.program); return {key: p.key, names}; }
@@ -141,13 +140,15 @@ def test_every_derived_shader_variant_compiles_in_webgl2(bare_page):
     failed = [r for r in results if "error" in r]
     assert not failed, f"{len(failed)} of {len(results)} variants failed on {info[1]}:\n" + "\n".join(
         f"{r['key']}: {r['error']}" for r in failed[:5])
-    assert len(results) == len(ink_variants()) + 1 == 65
+    assert len(results) == len(ink_variants()) + 2 + len(post_variants()) == 134
     # the uniforms the program uses are ones the kernel sends or the browser computes
-    from inkedu.render.program import TEXTURE_UNITS
+    from inkedu.render.program import POST_TEXTURE_UNITS, TEXTURE_UNITS, post_state
+    from inkedu.style import InkStyle
     from inkedu.widgets._browser import CAMERA_UNIFORMS
 
     state = _frame_state("radial")
-    known = set(state.uniforms) | set(CAMERA_UNIFORMS) | set(TEXTURE_UNITS) | {"outline_px", "line_color"}
+    known = (set(state.uniforms) | set(CAMERA_UNIFORMS) | set(TEXTURE_UNITS) | {"outline_px", "line_color"}
+             | set(post_state(InkStyle.preset("wash")).uniforms) | set(POST_TEXTURE_UNITS))
     for r in results:
         assert set(r["names"]) <= known, (r["key"], set(r["names"]) - known)
     _report(webgl_renderer=info[1], variants_compiled=len(results))
@@ -189,7 +190,7 @@ def test_browser_camera_matches_frame_state(bare_page):
         js = bare_page.evaluate("([cases, scene, aspect]) => cases.map(([az, el, zoom, pan]) => "
                                 "ink.orbitCamera({azimuth: az, elevation: el, zoom, pan}, scene, aspect))",
                                 [cases, scene, 320 / 200])
-        style = InkStyle().for_mode("contour")
+        style = InkStyle.preset("wash").for_mode("contour")  # a post style: post_depth too
         worst = 0.0
         for (az, el, zoom, pan), got in zip(cases, js):
             viewer.azimuth.value, viewer.elevation.value, viewer.zoom.value = az, el, zoom
@@ -198,7 +199,8 @@ def test_browser_camera_matches_frame_state(bare_page):
             m = fs.matrices(320, 200)
             for name, want, have in (("V", m["V"], got["V"]), ("P", m["P"], got["P"]),
                                      ("cam_pos", m["cam_pos"], got["position"]),
-                                     ("depth_range", fs.uniforms["depth_range"], got["depth_range"])):
+                                     ("depth_range", fs.uniforms["depth_range"], got["depth_range"]),
+                                     ("post_depth", fs.uniforms["post_depth"], got["post_depth"])):
                 want = np.asarray(want, dtype=float).ravel()
                 have = np.asarray(have, dtype=float)
                 err = float(np.max(np.abs(want - have)) / max(1.0, float(np.max(np.abs(want)))))
@@ -507,6 +509,33 @@ def test_ramp_slider_changes_the_canvas_with_zero_kernel_renders(lab, viewer_nb)
     assert renders == 0, f"{renders} kernel renders"
     share = _agreement(after, _reference(lab, nb, "args-ramp.pkl"))
     assert share >= MIN_AGREEMENT, share
+
+
+@pytest.mark.browser
+def test_the_ink_wash_post_pass_runs_in_the_browser(lab, viewer_nb):
+    """style "wash": the ink draw into an offscreen target, then post.frag (paper, bleed, edges, dry brush)
+    as a full-screen pass; the canvas against InkRenderer's image (which draws the same two passes)."""
+    nb = viewer_nb
+    before = _grab(nb)
+    nb.kernel_exec("viewer.style_choice.value = 'wash'")
+    seq = _kernel_seq(nb)
+    names = [p["name"] for p in nb.kernel_json("viewer.view.passes")]
+    assert names == ["ink", "post"], names
+    _wait_drawn(nb, "the wash", lambda s: s["seqDrawn"] >= seq)
+    washed = _grab(nb, "canvas-wash")
+    assert _changed(before, washed) > 0.01, "the wash style did not change the canvas"
+    ref = _reference(lab, nb, "args-wash.pkl")
+    from PIL import Image
+
+    Image.fromarray(ref).save(nb.artifacts / "kernel-wash.png")
+    share = _agreement(washed, ref)
+    print(f"\n[webgl] canvas vs InkRenderer with the post pass (wash): {share:.2%} within {TOLERANCE} levels")
+    _report(agreement_wash=share)
+    assert share >= MIN_AGREEMENT, share
+    assert nb.kernel_json("viewer.render_count") == 0
+    nb.kernel_exec("viewer.style_choice.value = 'line'")
+    seq = _kernel_seq(nb)
+    _wait_drawn(nb, "back to line", lambda s: s["seqDrawn"] >= seq)
 
 
 @pytest.mark.browser

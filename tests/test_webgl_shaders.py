@@ -78,7 +78,7 @@ def test_bad_defines_are_refused(defines, match):
 
 def test_unknown_shader_names_the_ones_there_are():
     with pytest.raises(ParameterError, match="ink.vert"):
-        webgl.shader_text("post.frag")
+        webgl.shader_text("nope.frag")
 
 
 def test_variants_cover_every_mode_and_have_distinct_keys():
@@ -92,7 +92,8 @@ def test_variants_cover_every_mode_and_have_distinct_keys():
     mesh = inkedu.data.load("sphere")
     attrs = mesh_attributes(mesh.vertices, mesh.faces, inkedu.curvature.compute(mesh))
     for mode in modes.NAMES:
-        for st in (InkStyle(), InkStyle.preset("paper"), InkStyle(combine="darken", passes="pass1")):
+        for st in (InkStyle(), InkStyle.preset("paper"), InkStyle(combine="darken", passes="pass1"),
+                   InkStyle.preset("wash")):
             fs = frame_state(attrs, mode, st.for_mode(mode), inkedu.orbit(mesh), 1.0)
             assert {**fs.defines, "PERVIEW_CPU": 0} in variants, (mode, fs.defines)
 
@@ -108,12 +109,42 @@ def test_camera_uniforms_are_the_only_camera_dependent_ones():
     mesh = inkedu.data.load("rock")
     attrs = mesh_attributes(mesh.vertices, mesh.faces, inkedu.curvature.compute(mesh))
     for mode in modes.NAMES:
-        st = InkStyle(depth_dilution=0.5).for_mode(mode)
-        a = frame_state(attrs, mode, st, inkedu.orbit(mesh, 10, 5), 1.0).uniforms
-        b = frame_state(attrs, mode, st, inkedu.orbit(mesh, 130, -40, distance=7.0), 1.0).uniforms
-        for k in a:
-            if k not in CAMERA_UNIFORMS:
-                np.testing.assert_array_equal(a[k], b[k], err_msg=f"{mode}: uniform {k} depends on the camera")
+        for base in (InkStyle(depth_dilution=0.5), InkStyle.preset("wash")):
+            st = base.for_mode(mode)
+            a = frame_state(attrs, mode, st, inkedu.orbit(mesh, 10, 5), 1.0).uniforms
+            b = frame_state(attrs, mode, st, inkedu.orbit(mesh, 130, -40, distance=7.0), 1.0).uniforms
+            assert ("post_depth" in a) == st.has_post
+            for k in a:
+                if k not in CAMERA_UNIFORMS:
+                    np.testing.assert_array_equal(a[k], b[k], err_msg=f"{mode}: uniform {k} depends on the camera")
+
+
+def test_the_browsers_pass_list_for_a_post_style():
+    """With a post pass: the ink (and outline) pass draw into "scene", a screen pass reads it and the paper."""
+    from inkedu.render.program import POST_TEXTURE_UNITS, paper_tile, post_state
+    from inkedu.widgets._browser import frame_payload
+
+    mesh = inkedu.data.load("rock")
+    attrs = mesh_attributes(mesh.vertices, mesh.faces, inkedu.curvature.compute(mesh))
+    st = InkStyle.preset("wash").replace(outline_px=1.5).for_mode("mean")
+    fs = frame_state(attrs, "mean", st, inkedu.orbit(mesh), 1.0)
+    ps = post_state(st)
+    programs, passes, textures, screen = frame_payload(fs, st, ps)
+    assert [(p["name"], p["kind"], p["output"]) for p in passes] == [
+        ("ink", "mesh", "scene"), ("outline", "mesh", "scene"), ("post", "screen", "screen")]
+    post = passes[-1]
+    assert post["textures"]["ink_buf"] == {"texture": "@scene", "unit": POST_TEXTURE_UNITS["ink_buf"]}
+    assert post["textures"]["paper_tex"]["texture"] == "paper"
+    assert set(post["uniforms"]) == set(ps.uniforms) and post["uniforms"]["rect"][2] >= 1e9  # everywhere
+    assert "#define POST 1" in programs[passes[0]["program"]]["fragment"]
+    assert "#define POST 1" in programs[passes[1]["program"]]["vertex"]
+    assert "#define POST_DEPTH_OUT 0" in programs[post["program"]]["fragment"]
+    assert screen["paper"]["data"] == paper_tile(ps.seed).tobytes()
+    assert screen["paper"]["width"] == screen["paper"]["height"] == paper_tile(ps.seed).shape[0]
+    # no post pass: straight to the screen, no paper
+    line = InkStyle().for_mode("mean")
+    _, passes, _, screen = frame_payload(frame_state(attrs, "mean", line, inkedu.orbit(mesh), 1.0), line)
+    assert [p["output"] for p in passes] == ["screen"] and screen == {}
 
 
 def test_instance_matrix_location_is_what_ink_vert_declares():

@@ -34,7 +34,7 @@ from ..errors import ParameterError
 from .backend import SHADER_DIR as _SHADER_DIR
 
 __all__ = ["SHADER_DIR", "ES_VERSION", "PRECISION", "UNSUPPORTED", "shader_text", "with_defines",
-           "to_webgl2", "webgl2_program", "ink_variants"]
+           "to_webgl2", "webgl2_program", "ink_variants", "post_variants", "all_programs"]
 
 #: Where the GLSL files live (the one shader source; :data:`inkedu.render.backend.SHADER_DIR`).
 SHADER_DIR = _SHADER_DIR
@@ -158,7 +158,8 @@ def webgl2_program(vertex: str, fragment: str, defines=None) -> dict:
 
 
 def ink_variants() -> list[dict]:
-    """Every define set the ink shaders are compiled with (all modes, passes, overlays, blends).
+    """Every define set the ink shaders are compiled with (all modes, passes, overlays, blends,
+    with and without a post pass).
 
     The browser viewer never uses ``PERVIEW_CPU`` (its per-view terms are
     computed in the vertex shader), so it is 0 here; the offscreen renderer
@@ -173,6 +174,22 @@ def ink_variants() -> list[dict]:
         for p in passes:
             for sug in suggestive:
                 for dark in (0, 1):
-                    out.append({m.define: 1, "PASSES": p, "PERVIEW_CPU": 0, "SUGGESTIVE": sug,
-                                "COMBINE_DARKEN": dark})
+                    for post in (0, 1):
+                        out.append({m.define: 1, "PASSES": p, "PERVIEW_CPU": 0, "SUGGESTIVE": sug,
+                                    "COMBINE_DARKEN": dark, "POST": post})
     return out
+
+
+def post_variants() -> list[dict]:
+    """Every define set of the post pass (``post.vert`` / ``post.frag``) the browser compiles
+    (``POST_DEPTH_OUT`` is for the offscreen renderer's depth readback only)."""
+    return [{"POST_BLEED": b, "POST_LINES": li, "POST_DEPTH_OUT": 0} for b in (0, 1) for li in (0, 1)]
+
+
+def all_programs() -> list[dict]:
+    """Every program the browser viewer may compile (:func:`webgl2_program` of each variant):
+    the ink pass, the outline pass (with and without a post pass) and the post pass."""
+    progs = [webgl2_program("ink.vert", "ink.frag", d) for d in ink_variants()]
+    progs += [webgl2_program("outline.vert", "outline.frag", {"POST": p}) for p in (0, 1)]
+    progs += [webgl2_program("post.vert", "post.frag", d) for d in post_variants()]
+    return progs

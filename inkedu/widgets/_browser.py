@@ -39,8 +39,8 @@ from ._common import decode_png
 ASSET = Path(__file__).resolve().parent / "static" / "viewer.js"
 
 #: Uniforms the browser computes from its camera (viewer.js ``CAMERA_UNIFORMS``); all others come
-#: from :func:`inkedu.render.program.frame_state`.
-CAMERA_UNIFORMS = ("M", "V", "P", "cam_pos", "depth_range", "viewport")
+#: from :func:`inkedu.render.program.frame_state` and :func:`~inkedu.render.program.post_state`.
+CAMERA_UNIFORMS = ("M", "V", "P", "cam_pos", "depth_range", "viewport", "post_depth")
 
 #: ink.vert's ``layout(location = 6) in mat4 inst_m`` (pyrender's instance matrix): the browser
 #: gives it the identity as constant attribute values at locations 6..9.
@@ -69,6 +69,7 @@ class InkCanvasGL(anywidget.AnyWidget):
     programs = traitlets.Dict().tag(sync=True)
     passes = traitlets.List().tag(sync=True)
     textures = traitlets.Dict().tag(sync=True)
+    screen_textures = traitlets.Dict().tag(sync=True)
     frame = traitlets.Dict().tag(sync=True)
     camera = traitlets.Dict().tag(sync=True)
     push_frames = traitlets.Bool(True).tag(sync=True)
@@ -87,10 +88,13 @@ def _jsonable(value):
 
 def texture_payload(ramp) -> dict:
     """A ramp as the browser uploads it: RGB8 bytes, row 0 = v 0 (as the offscreen renderer)."""
-    rgb = np.ascontiguousarray(ramp.texture_rgb(), dtype=np.uint8)
+    return _rgb_payload(ramp.texture_rgb(), f"{ramp.key}-{ramp.filter}", ramp.filter)
+
+
+def _rgb_payload(rgb, key: str, filt: str) -> dict:
+    rgb = np.ascontiguousarray(rgb, dtype=np.uint8)
     h, w = rgb.shape[:2]
-    return {"key": f"{ramp.key}-{ramp.filter}", "width": int(w), "height": int(h), "filter": ramp.filter,
-            "data": rgb.tobytes()}
+    return {"key": key, "width": int(w), "height": int(h), "filter": filt, "data": rgb.tobytes()}
 
 
 def scene_payload(attrs, key: str, distance0: float, yfov: float, limits: dict) -> tuple[dict, bytes, bytes]:
@@ -141,25 +145,61 @@ def scene_payload(attrs, key: str, distance0: float, yfov: float, limits: dict) 
     return scene, b"".join(chunks), indices.tobytes()
 
 
-def passes_payload(fs, style, program_key: str, outline_key: str | None = None) -> list[dict]:
-    """The pass list for one frame state: the ink pass, and the outline pass when the style has one.
+def frame_payload(fs, style, post=None) -> tuple[dict, list[dict], dict, dict]:
+    """What the browser draws one style with: ``(programs, passes, textures, screen_textures)``.
 
-    A later full-screen pass (the ink-wash post pass) is one more entry with
-    ``kind="screen"``, its inputs named ``"@scene"`` / ``"@scene.depth"``
-    and the passes before it drawing into ``output="scene"``.
+    Parameters
+    ----------
+    fs : inkedu.render.program.FrameState
+    style : inkedu.InkStyle
+        Resolved for the mode.
+    post : inkedu.render.program.PostState, optional
+        The post pass's inputs when the style has one (``style.has_post``).
+
+    Returns
+    -------
+    programs : dict
+        Key → GLSL ES 3.00 sources (:func:`inkedu.render.webgl.webgl2_program`).
+    passes : list of dict
+        The ink pass (its uniforms: ``fs.uniforms`` minus :data:`CAMERA_UNIFORMS`), the
+        outline pass when ``style.outline_px > 0``, and with a post pass: both draw into the
+        offscreen target ``"scene"`` and a full-screen pass (``post.frag``) samples it as
+        ``"@scene"``, with the paper tile.
+    textures : dict
+        The ramps (small; they change with the style).
+    screen_textures : dict
+        The post pass's paper tile (256² RGB; changes with the paper's seed only).
     """
-    from ..render.program import TEXTURE_UNITS
+    from ..render.program import POST_TEXTURE_UNITS, TEXTURE_UNITS, paper_tile
+    from ..render.webgl import webgl2_program
 
+    has_post = post is not None
+    out = "scene" if has_post else "screen"
+    ink = webgl2_program("ink.vert", "ink.frag", {**fs.defines, "PERVIEW_CPU": 0})
+    programs = {ink["key"]: {"vertex": ink["vertex"], "fragment": ink["fragment"]}}
     uniforms = {k: _jsonable(v) for k, v in fs.uniforms.items() if k not in CAMERA_UNIFORMS}
     samplers = {name: {"texture": name, "unit": int(unit)} for name, unit in TEXTURE_UNITS.items()}
-    passes = [{"name": "ink", "kind": "mesh", "program": program_key, "output": "screen",
+    passes = [{"name": "ink", "kind": "mesh", "program": ink["key"], "output": out,
                "cull": "none" if style.double_sided else "back", "uniforms": uniforms, "textures": samplers}]
-    if outline_key is not None:
-        passes.append({"name": "outline", "kind": "mesh", "program": outline_key, "output": "screen",
+    if style.outline_px > 0:
+        hull = webgl2_program("outline.vert", "outline.frag", {"POST": int(has_post)})
+        programs[hull["key"]] = {"vertex": hull["vertex"], "fragment": hull["fragment"]}
+        passes.append({"name": "outline", "kind": "mesh", "program": hull["key"], "output": out,
                        "cull": "front", "textures": {},
                        "uniforms": {"outline_px": float(style.outline_px),
                                     "line_color": _jsonable(fs.uniforms["line_color"])}})
-    return passes
+    r1, r2 = fs.ramps
+    textures = {"ramp1": texture_payload(r1), "ramp2": texture_payload(r2 if r2 is not None else r1)}
+    screen_textures = {}
+    if has_post:
+        wash = webgl2_program("post.vert", "post.frag", {**post.defines, "POST_DEPTH_OUT": 0})
+        programs[wash["key"]] = {"vertex": wash["vertex"], "fragment": wash["fragment"]}
+        passes.append({"name": "post", "kind": "screen", "program": wash["key"], "output": "screen",
+                       "uniforms": {k: _jsonable(v) for k, v in post.uniforms.items()},
+                       "textures": {"ink_buf": {"texture": "@scene", "unit": POST_TEXTURE_UNITS["ink_buf"]},
+                                    "paper_tex": {"texture": "paper", "unit": POST_TEXTURE_UNITS["paper_tex"]}}})
+        screen_textures["paper"] = _rgb_payload(paper_tile(post.seed), f"paper-{post.seed}", "nearest")
+    return programs, passes, textures, screen_textures
 
 
 @contextlib.contextmanager
@@ -253,8 +293,7 @@ class BrowserPath:
         if self._path != "browser" or self._closed:
             return
         from .. import modes as _modes
-        from ..render.program import frame_state
-        from ..render.webgl import webgl2_program
+        from ..render.program import frame_state, post_state
 
         with self._gl_lock:
             args = self.render_args()
@@ -264,20 +303,15 @@ class BrowserPath:
             smooth_key, attrs = self._browser_attrs(m.needs_curvature, st.smooth)
             gain = float(st.gain) if m.needs_curvature else 0.0
             fs = frame_state(attrs, mode, st, args["camera"], gain)
-            ink = webgl2_program("ink.vert", "ink.frag", {**fs.defines, "PERVIEW_CPU": 0})
-            programs = {ink["key"]: {"vertex": ink["vertex"], "fragment": ink["fragment"]}}
-            outline_key = None
-            if st.outline_px > 0:
-                hull = webgl2_program("outline.vert", "outline.frag", {})
-                outline_key = hull["key"]
-                programs[outline_key] = {"vertex": hull["vertex"], "fragment": hull["fragment"]}
-            passes = passes_payload(fs, st, ink["key"], outline_key)
-            r1, r2 = fs.ramps
-            textures = {"ramp1": texture_payload(r1), "ramp2": texture_payload(r2 if r2 is not None else r1)}
+            # the post pass everywhere (bounds=None): its object rectangle only saves work, and it
+            # depends on the camera, which the kernel does not follow frame by frame
+            post = post_state(st) if st.has_post else None
+            programs, passes, textures, screen_textures = frame_payload(fs, st, post)
             clear = [float(x) for x in fs.paper]
             scene_key = f"{id(self.mesh)}:{smooth_key}"
             view = self.view
-            sent = (scene_key, tuple(programs), passes, tuple(t["key"] for t in textures.values()), clear)
+            sent = (scene_key, tuple(programs), passes, tuple(t["key"] for t in textures.values()),
+                    tuple(t["key"] for t in screen_textures.values()), clear)
             if sent != self._gl_sent:
                 self._gl_seq += 1
                 with view.hold_sync():
@@ -293,9 +327,12 @@ class BrowserPath:
                     view.programs = programs
                     view.passes = passes
                     view.textures = textures
+                    if screen_textures.keys() != view.screen_textures.keys() or any(
+                            t["key"] != view.screen_textures[k]["key"] for k, t in screen_textures.items()):
+                        view.screen_textures = screen_textures
                     view.frame = {"seq": self._gl_seq, "clear": clear}
                 self._gl_sent = sent
-            self._update_ramp_preview(r1)
+            self._update_ramp_preview(fs.ramps[0])
             self._update_browser_label()
 
     def _camera_state(self) -> dict:
@@ -457,11 +494,11 @@ def browser_viewer_status() -> tuple[bool, str]:
     if "export default" not in text:
         return False, f"{ASSET} is not the viewer's ES module (no default export); reinstall inkedu"
     try:
-        from ..render.webgl import ink_variants, webgl2_program
+        from ..render.webgl import all_programs
 
-        webgl2_program("ink.vert", "ink.frag", ink_variants()[0])
-        webgl2_program("outline.vert", "outline.frag", {})
+        n = len(all_programs())
     except Exception as exc:
         return False, f"the WebGL2 shaders cannot be derived: {exc}"
     return True, (f"browser viewer ready: anywidget {version}, {ASSET.name} ({len(text) // 1024} KB), "
-                  "WebGL2 shaders derived from inkedu/render/shaders (the reader's browser needs WebGL2)")
+                  f"{n} WebGL2 shader variants derived from inkedu/render/shaders "
+                  "(the reader's browser needs WebGL2)")

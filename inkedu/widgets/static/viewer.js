@@ -31,7 +31,8 @@
 //   passes             [{name, kind: "mesh"|"screen", program, cull: "back"|"front"|"none",
 //                        output: "screen"|<target>, clear: bool, uniforms: {name: value},
 //                        textures: {sampler: {texture, unit}}}]
-//   textures           {name: {key, width, height, filter, data}}   RGB8
+//   textures           {name: {key, width, height, filter, data}}   RGB8 (the ramps)
+//   screen_textures    the same, for large rarely changing ones (the post pass's paper tile)
 //   frame              {seq, clear: [r, g, b]}
 //   camera             {azimuth, elevation, zoom, pan: [x, y, z], source}   (both ways)
 // Custom messages:
@@ -44,7 +45,7 @@ const DEG = Math.PI / 180;
 
 // The uniforms this file computes from the camera (every other uniform comes
 // from the kernel). Must match inkedu.widgets._browser.CAMERA_UNIFORMS.
-export const CAMERA_UNIFORMS = ["M", "V", "P", "cam_pos", "depth_range", "viewport"];
+export const CAMERA_UNIFORMS = ["M", "V", "P", "cam_pos", "depth_range", "viewport", "post_depth"];
 
 // ------------------------------------------------------------------ camera math
 const sub = (a, b) => [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
@@ -58,8 +59,9 @@ const scale = (a, s) => [a[0] * s, a[1] * s, a[2] * s];
  *
  * Mirrors inkedu.camera.orbit (direction, the up vector near the poles, the
  * clip planes of camera._clip_for), Camera.pose, FrameState.matrices
- * (V = inverse pose, P = program.projection_matrix) and frame_state's
- * depth_range. Matrices are row-major arrays of 16 numbers.
+ * (V = inverse pose, P = program.projection_matrix), frame_state's
+ * depth_range and its post_depth (program._post_depth: the view depth of the
+ * bounding sphere's front and back). Matrices are row-major arrays of 16 numbers.
  *
  * @param {{azimuth:number, elevation:number, zoom:number, pan?:number[]}} cam
  *   degrees, degrees, distance factor, target offset in bounding radii
@@ -100,8 +102,11 @@ export function orbitCamera(cam, scene, aspect) {
              0, 1 / t, 0, 0,
              0, 0, (zfar + znear) / (znear - zfar), (2 * zfar * znear) / (znear - zfar),
              0, 0, -1, 0];
+  const zc = -dot(sub(c, pos), z);  // the centre's view depth (along -z)
+  const z0 = Math.max(zc - r, 0);
+  const z1 = Math.max(zc + r, z0 + 1e-6);
   return { position: pos, target, up, x, y, z, znear, zfar, distance, V, P,
-           depth_range: [d - r, d + r] };
+           depth_range: [d - r, d + r], post_depth: [z0, 1 / (z1 - z0)] };
 }
 
 /** Wrap an azimuth to [-180, 180) and clamp the rest to the limits. */
@@ -359,7 +364,8 @@ export class InkGL {
     const gl = this.gl;
     const t0 = performance.now();
     const builtins = { M: [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1], V: camera.V, P: camera.P,
-                       cam_pos: camera.position, depth_range: camera.depth_range, viewport: [width, height] };
+                       cam_pos: camera.position, depth_range: camera.depth_range, viewport: [width, height],
+                       post_depth: camera.post_depth };
     const cleared = new Set();
     for (const pass of passes) {
       const out = pass.output || "screen";
@@ -559,7 +565,8 @@ function render({ model, el }) {
       }
     }
     if (d.has("textures")) {
-      for (const [name, t] of Object.entries(model.get("textures") || {})) {
+      const all = { ...(model.get("screen_textures") || {}), ...(model.get("textures") || {}) };
+      for (const [name, t] of Object.entries(all)) {
         const have = ink.textures.get(name);
         if (!have || have.key !== t.key) ink.setTexture(name, t);
       }
@@ -623,7 +630,8 @@ function render({ model, el }) {
 
   // ---- kernel -> browser
   const watch = { width: "size", height: "size", scene: "scene", vertex_data: "scene", index_data: "scene",
-                  textures: "textures", camera: "camera", programs: "programs", passes: "passes",
+                  textures: "textures", screen_textures: "textures", camera: "camera", programs: "programs",
+                  passes: "passes",
                   frame: "frame" };
   const handlers = [];
   for (const [attr, what] of Object.entries(watch)) {
