@@ -151,6 +151,31 @@ def test_context_creation_failure_is_a_backend_error(adapter, monkeypatch):
         inkedu.InkRenderer(16, 16)
 
 
+def test_a_failed_context_creation_leaves_other_contexts_working(adapter, monkeypatch):
+    """pyrender's half-made OffscreenRenderer must not eglTerminate the display the others share."""
+    import gc
+
+    import pyrender
+    import pyrender.offscreen
+
+    a = adapter.GLSession(16, 16)
+    scene, _ = _scene_with_box()
+    ref, _ = a.render(scene, 0)
+
+    def boom(*args, **kwargs):
+        raise RuntimeError("no GL context (simulated)")
+
+    with monkeypatch.context() as m:
+        m.setattr(pyrender.offscreen, "Renderer", boom)
+        m.setattr(pyrender, "Renderer", boom)
+        with pytest.raises(BackendError, match="simulated"):
+            adapter.GLSession(16, 16)
+    gc.collect()
+    out, _ = a.render(_scene_with_box()[0], 0)
+    np.testing.assert_array_equal(ref, out)
+    a.close()
+
+
 def test_gl_failure_during_a_frame_is_a_backend_error(session, monkeypatch):
     from OpenGL.error import GLError
 

@@ -350,9 +350,25 @@ def _offscreen_renderer(width: int, height: int, platform):
     osr.viewport_width, osr.viewport_height, osr.point_size = width, height, 1.0
     osr._platform, osr._renderer = platform, None
     platform.init_context()
-    platform.make_current()
-    osr._renderer = pyrender.Renderer(width, height)
+    try:
+        platform.make_current()
+        osr._renderer = pyrender.Renderer(width, height)
+    except BaseException:
+        osr._platform = None
+        _discard_platform(platform, "egl" if hasattr(platform, "_egl_display") else "")
+        raise
     return osr
+
+
+def _discard_platform(platform, backend: str):
+    """Free a platform whose renderer could not be made, without pyrender's ``eglTerminate``
+    of the display other contexts of this process still use."""
+    try:
+        if backend == "egl" and getattr(platform, "_egl_display", None) is not None:
+            _patch_egl_platform(platform)
+        platform.delete_context()
+    except Exception:
+        pass  # the creation error is the one to report
 
 
 class _SurfacelessEGLDevice:
@@ -541,7 +557,17 @@ class GLSession:
             platform = _egl_platform_for_this_process(self.width, self.height)
             if platform is not None:
                 return _offscreen_renderer(self.width, self.height, platform)
-        return pyrender.OffscreenRenderer(self.width, self.height)
+        osr = object.__new__(pyrender.OffscreenRenderer)
+        try:
+            osr.__init__(self.width, self.height)
+        except BaseException:
+            # pyrender's half-made renderer would eglTerminate the display every context of
+            # this process shares when it is collected: release its context the safe way now
+            platform, osr._platform = getattr(osr, "_platform", None), None
+            if platform is not None:
+                _discard_platform(platform, self.backend)
+            raise
+        return osr
 
     def _check_glsl(self):
         need = _backend.required_glsl()
