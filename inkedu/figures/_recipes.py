@@ -16,8 +16,8 @@ from ._stills import StillRenderer, warmup_modes
 
 def compare(meshes, modes=None, views=None, style=None,
             size=384, *, supersample=1, antialias=True, title=None, dpi=DEFAULT_DPI,
-            progress=None, warmup=True, **overrides):
-    """The same mesh(es) in several modes side by side (the paper's Figs. 9, 10).
+            progress=None, warmup=True, up="y", styles=None, **overrides):
+    """The same mesh(es) in several modes (or styles) side by side (the paper's Figs. 9, 10).
 
     Parameters
     ----------
@@ -35,6 +35,10 @@ def compare(meshes, modes=None, views=None, style=None,
         None: ``"line"``).
     size : int or (width, height)
         Pixel size of each panel.
+    styles : sequence of str, optional
+        Preset names for columns (``["paper", "line", "wash"]``): the columns
+        are then every style × mode, captioned ``"style · mode · N ms"``, and
+        ``style`` is not used.
     supersample : int
         Render at ``supersample`` times ``size`` and box-filter down.
     antialias : bool
@@ -49,6 +53,9 @@ def compare(meshes, modes=None, views=None, style=None,
     warmup : bool
         Render each mesh once untimed first, so captions show steady-state
         frame times.
+    up : str or (3,) float
+        The meshes' up axis (``"y"``, ``"z"``, ...; :func:`inkedu.camera.up_frame`).
+        Every panel frames its object tightly (:func:`inkedu.camera.frame`).
     **overrides
         :class:`~inkedu.InkStyle` fields to change (e.g. ``ramp1=InkRamp(...)``).
 
@@ -75,33 +82,48 @@ def compare(meshes, modes=None, views=None, style=None,
     >>> save(fig, "fig9.png")                                              # doctest: +SKIP
     """
     modes = check_modes(_modes.CURVATURE_NAMES if modes is None else modes)
-    check_size(size)
-    InkStyle.coerce(style).replace(**overrides)  # refuse a bad style before loading anything
+    w, h = check_size(size)
+    if styles is not None:
+        if isinstance(styles, str):
+            styles = [x.strip() for x in styles.split(",") if x.strip()]
+        if not styles or not all(isinstance(x, str) for x in styles):
+            raise ParameterError("styles are preset names, e.g. ['paper', 'line', 'wash']")
+        for x in styles:
+            InkStyle.preset(x)
+        columns = [(st, m) for st in styles for m in modes]
+    else:
+        columns = [(style, m) for m in modes]
+    for st, _ in columns:
+        InkStyle.coerce(st).replace(**overrides)  # refuse a bad style before loading anything
     views = [None] if views is None else list(views)
     if not views:
         raise ParameterError("give at least one view")
     resolved = resolve_meshes(meshes, progress=progress)
     rows = [(mesh, label, view) for mesh, label in resolved for view in views]
     for mesh, _, view in rows[: len(views)]:
-        camera_for(mesh, view)  # validate views before rendering anything
+        camera_for(mesh, view, aspect=w / h, up=up)  # validate views before rendering anything
     many_views = len(views) > 1
     images, caps, labels = [], [], []
-    total = len(rows) * len(modes)
+    total = len(rows) * len(columns)
     bar = progress_bar(total, "rendering", auto_progress(progress, total, resolved))
     try:
         with StillRenderer(size, supersample, antialias) as sr:
             warmed = set()
             for mesh, label, view in rows:
-                cam = camera_for(mesh, view)
+                cam = camera_for(mesh, view, aspect=w / h, up=up)
                 if warmup and id(mesh) not in warmed:
-                    for wmode in warmup_modes(modes):
-                        sr.render(mesh, wmode, cam, style, **overrides)
+                    for st in dict.fromkeys(c[0] for c in columns):
+                        for wmode in warmup_modes(modes):
+                            sr.render(mesh, wmode, cam, st, **overrides)
                     warmed.add(id(mesh))
                 row_imgs, row_caps = [], []
-                for mode in modes:
-                    img, ms = sr.render(mesh, mode, cam, style, **overrides)
+                for st, mode in columns:
+                    img, ms = sr.render(mesh, mode, cam, st, **overrides)
                     row_imgs.append(img)
-                    row_caps.append(caption(mode, style, ms, overrides=overrides))
+                    if styles is not None:
+                        row_caps.append(f"{st} · {mode} · {fmt_ms(ms)}")
+                    else:
+                        row_caps.append(caption(mode, st, ms, overrides=overrides))
                     bar.update(1)
                 images.append(row_imgs)
                 caps.append(row_caps)
@@ -115,7 +137,7 @@ def compare(meshes, modes=None, views=None, style=None,
 
 
 def breakdown(mesh, mode="radial", view=None, style=None, size=384, *, supersample=1,
-              antialias=True, title=None, dpi=DEFAULT_DPI, warmup=True, **overrides):
+              antialias=True, title=None, dpi=DEFAULT_DPI, warmup=True, up="y", **overrides):
     """Pass 1, pass 2 and the combined image of one mode, side by side.
 
     Pass 1 maps ``n·v`` into the ink ramp and draws silhouettes (paper §2.1,
@@ -128,7 +150,7 @@ def breakdown(mesh, mode="radial", view=None, style=None, size=384, *, supersamp
         See :func:`resolve_mesh`.
     mode : str
         A two-pass mode: ``radial``, ``mean``, ``gaussian``, ``max``, ``min``.
-    view, style, size, supersample, antialias, title, dpi, warmup, **overrides
+    view, style, size, supersample, antialias, title, dpi, warmup, up, **overrides
         As in :func:`compare`.
 
     Returns
@@ -143,7 +165,8 @@ def breakdown(mesh, mode="radial", view=None, style=None, size=384, *, supersamp
     if "passes" in overrides:
         raise ParameterError("breakdown() sets passes itself; do not pass it")
     m, label = resolve_mesh(mesh)
-    cam = camera_for(m, view)
+    w, h = check_size(size)
+    cam = camera_for(m, view, aspect=w / h, up=up)
     imgs, caps = [], []
     with StillRenderer(size, supersample, antialias) as sr:
         if warmup:  # each variant once, so no caption pays for one-off work
@@ -196,7 +219,7 @@ def _ramp_image(ramp) -> np.ndarray:
 
 def ramp_gallery(mesh="vase", ramps=None, mode="mean", view=None, size=256, *, both_passes=True,
                  style=None, supersample=1, antialias=True, title=None, dpi=DEFAULT_DPI, progress=None,
-                 warmup=True, **overrides):
+                 warmup=True, up="y", **overrides):
     """Ramps next to the images they give: one row per ramp, texture then image.
 
     Parameters
@@ -214,7 +237,7 @@ def ramp_gallery(mesh="vase", ramps=None, mode="mean", view=None, size=256, *, b
         Use the ramp for pass 2 too (``ramp2=``), so the whole image follows
         the texture shown. False: pass 2 keeps the style's own ramp and only
         the silhouettes change.
-    style, view, size, supersample, antialias, title, dpi, progress, warmup, **overrides
+    style, view, size, supersample, antialias, title, dpi, progress, warmup, up, **overrides
         As in :func:`compare`; each ramp is set as the style's ``ramp1``.
 
     Returns
@@ -246,7 +269,8 @@ def ramp_gallery(mesh="vase", ramps=None, mode="mean", view=None, size=256, *, b
         raise ParameterError("give at least one ramp")
     textures = {name: _ramp_image(r) for name, r in ramps.items()}
     m, label = resolve_mesh(mesh)
-    cam = camera_for(m, view)
+    w, h = check_size(size)
+    cam = camera_for(m, view, aspect=w / h, up=up)
     tex_row, tex_caps, img_row, img_caps = [], [], [], []
     bar = progress_bar(len(ramps), "ramps", progress if progress is not None else len(ramps) > 8)
     try:
