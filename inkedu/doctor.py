@@ -76,6 +76,12 @@ def browser_viewer() -> dict:
         detail = "no: missing " + " and ".join(missing)
     else:
         detail = f"yes: anywidget {anywidget}, " + ", ".join(f"{k} {v}" for k, v in fronts.items())
+        from .widgets import browser_viewer_status  # the viewer's own check: ES module shipped, shaders derive
+
+        ok, why = browser_viewer_status()
+        if not ok:
+            missing.append(why)
+            detail = f"no: {why}"
     return {"usable": not missing, "detail": detail, "anywidget": anywidget, "front_ends": fronts}
 
 
