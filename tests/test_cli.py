@@ -242,6 +242,44 @@ def test_a_multiline_inkedu_error_is_printed_on_one_line(capsys, tmp_path, monke
     assert_one_line_error(code, err, 1, "apt-get install x")
 
 
+def _render_raises(monkeypatch, exc):
+    """Make the render command fail inside the library, as a full disk or Ctrl-C would."""
+    from inkedu import figures
+
+    def still(*args, **kwargs):
+        raise exc
+
+    monkeypatch.setattr(figures, "still", still)
+
+
+def test_an_oserror_at_run_time_is_exit_1_with_the_reason_and_the_file(capsys, tmp_path, monkeypatch):
+    out = tmp_path / "o.png"
+    _render_raises(monkeypatch, OSError(28, "No space left on device", str(out)))
+    code, stdout, err = run(capsys, "render", "torus", "-o", str(out))
+    assert_one_line_error(code, err, 1, f"No space left on device: {out}")
+    assert stdout == "" and not out.exists()
+    with pytest.raises(OSError):
+        main(["render", "torus", "-o", str(out), "--debug"])
+
+
+def test_out_of_memory_is_exit_1_with_what_to_try(capsys, tmp_path, monkeypatch):
+    _render_raises(monkeypatch, MemoryError())
+    code, stdout, err = run(capsys, "render", "torus", "-o", str(tmp_path / "o.png"))
+    assert_one_line_error(code, err, 1, "out of memory; try a smaller --size")
+    assert stdout == ""
+    with pytest.raises(MemoryError):
+        main(["render", "torus", "-o", str(tmp_path / "o.png"), "--debug"])
+
+
+def test_ctrl_c_is_exit_130_and_one_line(capsys, tmp_path, monkeypatch):
+    _render_raises(monkeypatch, KeyboardInterrupt())
+    code, stdout, err = run(capsys, "render", "torus", "-o", str(tmp_path / "o.png"))
+    assert code == 130
+    assert err.splitlines() == ["inkedu: interrupted"] and stdout == ""
+    with pytest.raises(KeyboardInterrupt):
+        main(["render", "torus", "-o", str(tmp_path / "o.png"), "--debug"])
+
+
 def test_errors_in_a_subprocess_have_no_traceback(tmp_path):
     out = subprocess.run([sys.executable, "-m", "inkedu", "render", str(tmp_path / "none.obj"),
                           "-o", str(tmp_path / "o.png")], capture_output=True, text=True,

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+import time
 import xml.etree.ElementTree as ET
 
 import numpy as np
@@ -280,6 +282,7 @@ def test_caption_names_mode_filter_and_time():
 # --------------------------------------------------------------------------
 class _FakeRenderer:
     calls: list = []
+    cameras: list = []
 
     def __init__(self, width=512, height=512, antialias=False):
         self.width, self.height, self.antialias = width, height, antialias
@@ -296,6 +299,7 @@ class _FakeRenderer:
 
         st = InkStyle.coerce(style).replace(**overrides)
         type(self).calls.append((self.width, self.height, mode, st.passes))
+        type(self).cameras.append(camera)
         img = np.full((self.height, self.width, 3), 255, np.uint8)
         img[self.height // 4: 3 * self.height // 4, self.width // 4: 3 * self.width // 4] = 0
         self.last_frame_ms = 1.5
@@ -311,6 +315,7 @@ def fake_renderer(monkeypatch):
     mod.InkRenderer = _FakeRenderer
     monkeypatch.setitem(sys.modules, "inkedu.render.renderer", mod)
     _FakeRenderer.calls = []
+    _FakeRenderer.cameras = []
     return _FakeRenderer
 
 
@@ -356,6 +361,25 @@ def test_turntable_writes_every_frame(fake_renderer, tmp_path):
         F.turntable("torus", tmp_path / "t.gif", frames=0)
     with pytest.raises(ParameterError):
         F.turntable("torus", tmp_path / "t.mov", frames=3)
+
+
+@pytest.mark.parametrize("frames,start", [(8, 10.0), (5, -90.0), (1, 0.0)])
+def test_turntable_is_one_full_turn_in_equal_steps(fake_renderer, frames, start):
+    """Frame i looks from azimuth start + 360 i / N: equal steps, and the last frame is not
+    the first (the loop closes with one more step of 360/N, not a repeated frame)."""
+    list(F.turntable_frames("torus", "mean", frames, size=16, elevation=25.0, start_azimuth=start,
+                            progress=False))
+    cams = fake_renderer.cameras
+    assert len(cams) == frames
+    offsets = np.array([c.position - c.target for c in cams])
+    azimuth = np.degrees(np.arctan2(offsets[:, 0], offsets[:, 2]))  # 0 on +z, 90 on +x
+    elevation = np.degrees(np.arcsin(offsets[:, 1] / np.linalg.norm(offsets, axis=1)))
+    np.testing.assert_allclose(elevation, 25.0, atol=1e-9)
+    turned = (azimuth - start) % 360.0
+    turned[np.isclose(turned, 360.0)] = 0.0
+    np.testing.assert_allclose(turned, 360.0 * np.arange(frames) / frames, atol=1e-9)
+    distance = np.linalg.norm(offsets, axis=1)
+    np.testing.assert_allclose(distance, distance[0], rtol=1e-12)
 
 
 def test_unknown_mode_is_refused(fake_renderer):
@@ -409,9 +433,13 @@ def test_compare_refuses_unknown_modes_before_loading():
 
 @gl
 def test_supersampling_keeps_the_size():
+    t0 = time.perf_counter()
     img, ms = F.still("torus", "mean", size=(80, 60), supersample=2)
+    wall_ms = (time.perf_counter() - t0) * 1000.0
     assert img.shape == (60, 80, 3)
-    assert ms is None or ms >= 0
+    # the frame time is the renderer's measurement of one frame: positive, finite, in
+    # milliseconds, and shorter than the whole call (which also loads and warms up)
+    assert isinstance(ms, float) and math.isfinite(ms) and 0 < ms < wall_ms
 
 
 @gl

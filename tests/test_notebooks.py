@@ -12,6 +12,7 @@ few timed frames) and runs with ``notebooks/`` as its working directory.
 from __future__ import annotations
 
 import os
+import re
 import subprocess
 import sys
 import time
@@ -35,6 +36,22 @@ _TIMES: dict[str, float] = {}
 
 def _read(path):
     return nbformat.read(path, as_version=4)
+
+
+#: ``what="..."`` in a ``T.check(...)`` call: the name of what an exercise checks (printed as
+#: "Correct: <what> checks out." by inkedu.teaching.check).
+_WHAT = re.compile(r'what="([^"]+)"')
+
+
+def _checked(source: str) -> list[str]:
+    """The ``what=`` of each ``T.check(`` call in a cell's source."""
+    return [m.group(1) for part in source.split("T.check(")[1:] for m in [_WHAT.search(part)] if m]
+
+
+def _exercises(nb) -> list[str]:
+    """What each exercise cell checks (its ``what=``), in order; solutions excluded."""
+    return [w for c in nb.cells if c.cell_type == "code" and "solution" not in c.metadata.get("tags", [])
+            for w in _checked(c.source)]
 
 
 def test_all_five_notebooks_exist():
@@ -74,6 +91,9 @@ def test_lesson_structure(path):
     assert heads, "no Solutions section"
     solutions = [c for c in nb.cells[heads[0] + 1:] if c.cell_type == "code"]
     assert solutions and all("solution" in c.metadata.get("tags", []) for c in solutions)
+    exercises = _exercises(nb)
+    rechecked = [w for c in solutions for w in _checked(c.source)]
+    assert exercises and sorted(exercises) == sorted(rechecked), "each exercise's solution re-runs its check"
     assert all(c.metadata.get("jupyter", {}).get("source_hidden") for c in solutions)
     assert "inkedu" in nb.cells[1].source and "nb_settings" in nb.cells[1].source
 
@@ -107,10 +127,11 @@ def test_notebook_executes(path, tmp_path, monkeypatch):
     nb, elapsed = _execute(path)
     _TIMES[path.name] = elapsed
     print(f"{path.name}: {elapsed:.1f} s")
-    # the self-checks ran with the solutions: every one says "Correct" at least once
-    solved = [o.get("text", "") for c in nb.cells if c.cell_type == "code" and "solution" in
-              c.metadata.get("tags", []) for o in c.outputs if o.output_type == "stream"]
-    assert sum("Correct" in s for s in solved) >= 1, f"{path.name}: solutions did not pass their checks"
+    # the self-checks ran with the solutions: each exercise's solution passed its own check
+    solved = "".join(o.get("text", "") for c in nb.cells if c.cell_type == "code" and "solution" in
+                     c.metadata.get("tags", []) for o in c.outputs if o.output_type == "stream")
+    failed = [w for w in _exercises(nb) if f"Correct: {w} checks out." not in solved]
+    assert not failed, f"{path.name}: the solutions did not pass the checks of {failed}"
 
 
 @pytest.mark.notebooks

@@ -64,7 +64,7 @@ def test_viewer_has_discoverable_parts(viewer):
     assert "ms" in viewer.fps.value
 
 
-def test_stroke_width_changes_image_and_state(viewer):
+def test_stroke_width_changes_image_and_state(viewer, renderer, mesh):
     before = viewer.frame().copy()
     preview = viewer.ramp_preview.value
     viewer.stroke_width.value = 0.5
@@ -75,7 +75,13 @@ def test_stroke_width_changes_image_and_state(viewer):
     assert viewer.state()["stroke_width"] == pytest.approx(0.5)
     assert viewer.ramp.stroke_width == pytest.approx(0.5)
     assert viewer.ramp_preview.value != preview, "the ramp preview did not follow"
-    np.testing.assert_array_equal(viewer.image, after)
+    # the image is what the renderer draws for that state (a render of our own, not the viewer's)
+    from inkedu import InkStyle
+
+    style = InkStyle.preset("line").replace(stroke_width=0.5, filter="linear",
+                                            gain=renderer.prepare(mesh, "mean"))
+    np.testing.assert_array_equal(viewer.image, renderer.render(mesh, mode="mean", camera=viewer.camera,
+                                                                style=style))
 
 
 @pytest.mark.parametrize("control, value", [
@@ -161,13 +167,9 @@ def test_storm_without_loop_is_one_render(viewer):
     assert viewer.ramp.stroke_width == pytest.approx(0.6)
 
 
-def test_storm_on_event_loop_is_throttled(viewer, renderer, mesh):
-    """A storm of slider messages on a live kernel loop renders a few frames, never a backlog.
-
-    A simulated browser confirms every frame it receives (what jupyter_rfb's
-    JS does); the view is visible.  200 slider changes arrive over ~0.4 s.
-    """
-    view = viewer.view
+def simulated_browser(view) -> list:
+    """Make ``view`` behave as if a browser showed it: visible, confirming every frame it
+    receives (what jupyter_rfb's JavaScript does).  Returns the list of frame indices sent."""
     sent = []
 
     def fake_send(msg, buffers=None):
@@ -178,6 +180,17 @@ def test_storm_on_event_loop_is_throttled(viewer, renderer, mesh):
                         "localtime": time.time()})
 
     view.send = fake_send
+    return sent
+
+
+def test_storm_on_event_loop_is_throttled(viewer, renderer, mesh):
+    """A storm of slider messages on a live kernel loop renders a few frames, never a backlog.
+
+    A simulated browser confirms every frame it receives (what jupyter_rfb's
+    JS does); the view is visible.  200 slider changes arrive over ~0.4 s.
+    """
+    view = viewer.view
+    sent = simulated_browser(view)
     values = np.linspace(0.05, 0.6, 200)
 
     async def storm():
@@ -209,6 +222,63 @@ def test_storm_on_event_loop_is_throttled(viewer, renderer, mesh):
     # what is shown is the latest state
     expected = renderer.render(mesh, **viewer.render_args())
     np.testing.assert_array_equal(view._rfb_last_frame, expected)
+
+
+class _TimedRenderer:
+    """A stand-in InkRenderer (``render``, ``prepare``, ``last_frame_ms``) whose every frame
+    takes ``frame_s`` seconds; it records when each render started and ended."""
+
+    def __init__(self, width, height, frame_s):
+        self.width, self.height, self.frame_s = width, height, frame_s
+        self.last_frame_ms = float("nan")
+        self.spans = []
+
+    def prepare(self, mesh, mode="radial", style=None, **overrides):
+        return -1.0
+
+    def render(self, mesh, mode="radial", camera=None, style=None, **overrides):
+        t0 = time.perf_counter()
+        time.sleep(self.frame_s)
+        t1 = time.perf_counter()
+        self.spans.append((t0, t1))
+        self.last_frame_ms = (t1 - t0) * 1000.0
+        return np.full((self.height, self.width, 3), 255, np.uint8)
+
+
+@pytest.mark.parametrize("frame_s,max_fps", [(0.08, 1000.0), (0.001, 10.0)],
+                         ids=["slow_render", "fps_cap"])
+def test_next_render_waits_max_of_render_time_and_frame_interval(mesh, frame_s, max_fps):
+    """After a render that took T, the next one starts at least max(T, 1/max_fps) later.
+
+    A slider storm (a change every 5 ms for 1 s) on a real asyncio loop, a simulated
+    browser, and a stand-in renderer that records its frames: a slow renderer
+    (T = 80 ms, max_fps high) must leave T between frames, a fast one the 1/max_fps."""
+    from inkedu.widgets import InkViewer
+
+    stand_in = _TimedRenderer(SIZE, SIZE, frame_s)
+    v = InkViewer(mesh, mode="mean", width=SIZE, height=SIZE, renderer=stand_in, max_fps=max_fps)
+    try:
+        simulated_browser(v.view)
+
+        async def storm():
+            v.view._has_visible_views = True
+            for w in np.linspace(0.05, 0.6, 200):
+                v.stroke_width.value = float(w)
+                await asyncio.sleep(0.005)
+            await asyncio.sleep(2 * max(frame_s, 1.0 / max_fps) + 0.2)  # the last state is drawn
+
+        asyncio.run(storm())
+        spans = stand_in.spans
+        assert len(spans) >= 4, f"only {len(spans)} renders during a 1 s storm"
+        gaps = [b[0] - a[1] for a, b in zip(spans, spans[1:])]
+        wait = max(frame_s, 1.0 / max_fps)
+        assert min(gaps) >= 0.9 * wait, (f"a render started {1000 * min(gaps):.1f} ms after the previous "
+                                         f"one ended; the viewer must wait {1000 * wait:.0f} ms")
+        n = len(spans)
+        v.frame()
+        assert len(stand_in.spans) == n and v.render_count == n, "the last state was never drawn"
+    finally:
+        v.close()
 
 
 def test_gain_scales_the_automatic_gain(viewer, renderer, mesh):
