@@ -90,7 +90,7 @@ def test_some_backend_is_available():
 
 def test_default_order_per_operating_system():
     assert backend.default_backends("linux") == ("egl", "osmesa", "pyglet")
-    assert backend.default_backends("darwin")[0] == "pyglet"
+    assert backend.default_backends("darwin") == ("pyglet", "osmesa")  # the module docstring says so
     assert backend.default_backends("win32") == ("pyglet",)
     for p in ("linux", "darwin", "win32"):
         assert set(backend.default_backends(p)) <= set(backend.KNOWN_BACKENDS)

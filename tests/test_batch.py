@@ -6,6 +6,7 @@ the one the command uses) and render small images (64 px) of bundled meshes.
 
 from __future__ import annotations
 
+import csv
 import hashlib
 import os
 import shutil
@@ -244,6 +245,26 @@ def test_collection_with_a_broken_file_then_resume_fix_and_force(client, tmp_pat
     assert (res2.rendered, res2.failed, res2.skipped) == (0, 4, 8)
     assert (out / "manifest.csv").read_bytes() == manifest
     assert pngs(out) == before
+
+    # only an ok row is trusted: a row left failed beside its image (a worker killed after
+    # writing the file) is rendered again, and the manifest says ok once more
+    victim = by["torus"][0].image
+    with open(out / "manifest.csv", newline="", encoding="utf-8") as fh:
+        table = list(csv.DictReader(fh))
+    for row in table:
+        if row["image"] == victim:
+            row["status"], row["error"] = "failed", "worker lost"
+    with open(out / "manifest.csv", "w", newline="", encoding="utf-8") as fh:
+        w = csv.DictWriter(fh, fieldnames=list(table[0]))
+        w.writeheader()
+        w.writerows(table)
+    res2b = batch.render_collection(["torus", "sphere", broken], out, **kw)
+    assert (res2b.rendered, res2b.failed, res2b.skipped) == (1, 4, 7)
+    assert {r.image: r.status for r in batch.read_manifest(out)}[victim] == "ok"
+    again = pngs(out)
+    assert {k: v[1] for k, v in again.items()} == {k: v[1] for k, v in before.items()}  # the same bytes
+    assert again[victim][0] != before[victim][0]  # written again
+    before = again
 
     # the broken file is fixed: exactly its images are rendered
     write_ball(broken)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -72,7 +73,7 @@ def test_orbit_accepts_trimesh_and_arrays(tetra):
 
 def test_camera_is_frozen_and_validates():
     cam = look_at((1, 2, 3), (0, 0, 0))
-    with pytest.raises(Exception):
+    with pytest.raises(dataclasses.FrozenInstanceError):
         cam.yfov = 1.0
     with pytest.raises(ParameterError):
         Camera((0, 0, 0), (0, 0, 0))

@@ -276,6 +276,27 @@ def test_silhouette_sc_test_is_finite_and_signed():
     assert small.any()
     np.testing.assert_allclose(v.sc_test[small],
                                v.dwkr[small] / NDOTV_EPS - v.scthresh, rtol=1e-9, atol=1e-9)
+    # away from the contour sc_test divides by n·v itself, keeping its sign (seen from below too)
+    for eye in ((0.5, -1.0, 3.0), (0.5, -1.0, -3.0)):
+        w = c.per_view(eye)
+        big = np.abs(w.ndotv) > 1e-3
+        assert big.sum() > 10 and (w.dwkr[big] != 0).any()
+        np.testing.assert_allclose(w.sc_test[big], w.dwkr[big] / w.ndotv[big] - w.scthresh, rtol=1e-9,
+                                   atol=1e-12)
+
+
+def test_smoothing_weights_are_point_area_times_normal_agreement():
+    """One step of f'(i) = [A_i f(i) + sum_j w_ij f(j)] / [A_i + sum_j w_ij], w_ij = A_j max(n_i.n_j, 0):
+    a neighbour whose normal faces away (a fold) does not contribute."""
+    from inkedu.curvature.smooth import ring_edges, scalar_smoother
+
+    faces = np.array([[0, 1, 2], [0, 2, 3], [0, 3, 1]])
+    normals = np.array([[0, 0, 1.0], [0, 0, 1.0], [0.6, 0, 0.8], [0, 0, -1.0]])
+    areas = np.array([1.0, 2.0, 3.0, 4.0])
+    S = scalar_smoother(normals, areas, ring_edges(faces, 4)).toarray()
+    w = np.array([1.0, 2.0 * 1.0, 3.0 * 0.8, 0.0])  # A_0 itself, then A_j max(n_0.n_j, 0)
+    np.testing.assert_allclose(S[0], w / w.sum(), rtol=1e-12)
+    np.testing.assert_allclose(S.sum(axis=1), 1.0, rtol=1e-12)
 
 
 @pytest.mark.parametrize("cam", [(0, 0), (np.nan, 0, 1), "abc", (0, 0, np.inf)])

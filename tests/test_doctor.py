@@ -70,6 +70,19 @@ def test_inkedu_script_doctor_json():
     assert rep["glsl_required"] == "3.30"
 
 
+def test_the_report_lists_the_backends_in_the_order_they_are_tried():
+    """INKEDU_GL_BACKENDS=osmesa,egl: those two first, in that order, then the untried ones."""
+    done = _doctor("--json", INKEDU_GL_BACKENDS="osmesa,egl")
+    rep = json.loads(done.stdout)
+    assert rep["order"] == ["osmesa", "egl"] and rep["order_from"] == "INKEDU_GL_BACKENDS"
+    rows = [(b["name"], b["tried"]) for b in rep["backends"]]
+    assert rows[:2] == [("osmesa", True), ("egl", True)]
+    assert {name for name, _ in rows[2:]} == set(backend.KNOWN_BACKENDS) - {"osmesa", "egl"}
+    assert not any(tried for _, tried in rows[2:])
+    working = [b["name"] for b in rep["backends"][:2] if b["ok"]]
+    assert rep["chosen"] == (working[0] if working else None)
+
+
 def test_doctor_exits_1_and_says_why_when_no_backend_works():
     done = _doctor(INKEDU_GL_BACKENDS=",")
     assert done.returncode == 1, done.stdout + done.stderr

@@ -31,6 +31,20 @@ def test_softness_gives_a_monotone_transition():
     assert set(np.unique(hard)) <= {0.0, 255.0}
 
 
+def test_the_transition_is_smooth_at_both_ends():
+    """The ink-to-paper transition starts and ends with zero slope (no visible edge where the
+    band meets it, nor where it meets the paper) and is symmetric about its middle."""
+    r = InkRamp(stroke_width=0.2, softness=0.4)
+    eps = 1e-4
+    for end in (0.2, 0.6):  # the band's top and the paper's start
+        below, at, above = r.profile(np.array([end - eps, end, end + eps]))
+        assert abs(above - below) / (2 * eps) < 0.01, end
+    x = np.linspace(0.0, 0.4, 41)
+    np.testing.assert_allclose(r.profile(0.2 + x) + r.profile(0.6 - x), 1.0, atol=1e-12)
+    assert r.profile(0.4) == pytest.approx(0.5)
+    assert np.all(np.diff(r.profile(0.2 + x)) > 0)
+
+
 def test_tones_quantise_the_transition():
     r = InkRamp(stroke_width=0.1, softness=0.8, tones=4, filter="nearest", pale=0.0)
     levels = np.unique(r.image())

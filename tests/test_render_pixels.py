@@ -414,6 +414,9 @@ def test_outline_inks_crease_silhouettes(r):
     sil2 = silhouette(d2 > 0)
     assert (grey(out)[sil2] < DARK).mean() >= 0.95
     assert (d2 > 0).sum() > (d > 0).sum()  # the outline lies just outside the old rim
+    inner = ndimage.binary_erosion(d > 0, iterations=4)  # and only there: the faces are as they were
+    assert inner.sum() > 500
+    np.testing.assert_array_equal(out[inner], plain[inner])
 
 
 def test_meshes_are_uploaded_once_and_the_cache_is_bounded(sphere, torus):

@@ -20,8 +20,8 @@ ORACLES = ["sphere_r2_10k", "torus_R3_r1_10k_cam4_-3_8", "ellipsoid_321_10k", "s
 
 def test_eq1_toon_intensity():
     # C = a_g a_m + a_l a_m + max(L.n, 0) d_l d_m
-    c = toon_intensity(np.array([-0.5, 0.0, 0.5, 1.0]), a_g=0.1, a_l=0.2, d_l=0.8, a_m=0.5, d_m=0.5)
-    np.testing.assert_allclose(c, [0.15, 0.15, 0.15 + 0.2, 0.15 + 0.4])
+    c = toon_intensity(np.array([-0.5, 0.0, 0.5, 1.0]), a_g=0.1, a_l=0.2, d_l=0.8, a_m=0.5, d_m=0.75)
+    np.testing.assert_allclose(c, [0.15, 0.15, 0.15 + 0.3, 0.15 + 0.6])  # a_m and d_m differ: each term seen
     assert toon_intensity(1.0, a_g=1.0, a_l=1.0, d_l=1.0, a_m=1.0, d_m=1.0) == 1.0  # clamped
 
 
@@ -183,3 +183,56 @@ def test_smoothing_is_frame_independent():
     pa, pb = a.per_view(cam), b.per_view(cam)
     np.testing.assert_allclose(pa.dwkr, pb.dwkr, atol=1e-9)
     np.testing.assert_allclose(pa.kr, pb.kr, atol=1e-9)
+
+
+#: The percentile each mode's automatic gain sends to solid ink in the ``line`` preset
+#: (tuned with bench/look.py; inkedu.modes holds them).  A deliberate retune changes
+#: this table, as it changes tests/data/golden_line.json.
+LINE_PERCENTILES = {"radial": 60.0, "mean": 80.0, "gaussian": 80.0, "max": 92.0, "min": 80.0}
+
+
+@pytest.mark.parametrize("name", ["vase", "rock"])
+def test_automatic_gain_inks_the_strongest_share_the_percentile_says(name):
+    """gain = -sign / P with P the p-th percentile of the inked side: exactly (100 - p) % of the
+    inked side's values reach solid ink (|gain · value| >= 1), for the line preset's p and for
+    others.  On these meshes neither the floor nor the contrast bound bites."""
+    import inkedu
+    from inkedu import InkStyle, curvature
+
+    c = curvature.compute(inkedu.data.load(name)).smoothed(1)
+    for mode, p in LINE_PERCENTILES.items():
+        m = modes.get(mode)
+        assert InkStyle().for_mode(mode).percentile == p
+        values = shading.mode_values(c, mode)
+        side = values[values * m.mapping.sign > 0]
+        for percentile in (None, 30.0, 97.0):
+            style = InkStyle() if percentile is None else InkStyle(percentile=percentile, gain_floor=0.0,
+                                                                   gain_contrast=0.0)
+            g = shading.gain_for(c, mode, style)
+            solid = float((g * side <= -1.0).mean())  # x = gain · value: inked side below 0
+            want = 1.0 - (p if percentile is None else percentile) / 100.0
+            assert solid == pytest.approx(want, abs=2.0 / side.size + 1e-9), (mode, percentile)
+            # and the inked side is the one the mode's sign names: solid ink maps to t = 0
+            assert map_value(side[np.argmax(np.abs(side))], g, offset=1.0) == 0.0
+
+
+#: Which side of each mode's value is ink: the paper's Fig. 9 features are ridges and
+#: valleys.  Curvature is positive where the surface bends away from its outward normal
+#: (a sphere has k R = 1), so max (ridges) inks k_max > 0; min (valleys) k_min < 0; mean
+#: the concave H < 0; gaussian the saddles K < 0; radial D_w k_r > 0 (DeCarlo et al.'s
+#: suggestive-contour side).
+INKED_SIDE = {"radial": +1, "mean": -1, "gaussian": -1, "max": +1, "min": -1}
+
+
+def test_each_mode_inks_the_side_its_features_are_on(vase):
+    from inkedu import InkStyle, curvature
+
+    c = curvature.compute(vase).smoothed(1)
+    for mode, sign in INKED_SIDE.items():
+        st = InkStyle().for_mode(mode)
+        values = shading.mode_values(c, mode)
+        t = map_value(values, shading.gain_for(c, mode, st), st.offset, st.dead_zone, st.fade)
+        assert (values * sign > 0).any() and (values * sign < 0).any(), mode  # the vase has both sides
+        assert np.all(t[values * sign <= 0] == 1.0), f"{mode}: the other side is inked"
+        strong = values * sign >= np.percentile(values * sign, 99)
+        assert np.all(t[strong] < 0.5), f"{mode}: its strongest features are not inked"
