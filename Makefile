@@ -13,7 +13,7 @@ PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.inkedu-installed
 PYTEST_ARGS ?=
 
-.PHONY: demo test lint lab bench sysdeps-gl sysdeps-browser sysdeps-test venv data clean help
+.PHONY: demo test lint lab bench mutants sysdeps-gl sysdeps-browser sysdeps-test venv data clean help
 
 help:
 	@echo "make demo    render a bundled mesh in every mode -> out/demo_compare.png"
@@ -21,6 +21,7 @@ help:
 	@echo "make lint    ruff check of the package, tests, benchmarks and tools"
 	@echo "make lab     open JupyterLab on notebooks/"
 	@echo "make bench   curvature and renderer benchmarks (ratios against peers)"
+	@echo "make mutants mutation check: do the tests catch tools/mutant_list.py's mistakes? (minutes)"
 
 sysdeps-gl:
 	@tools/sysdeps.sh gl
@@ -61,6 +62,12 @@ bench: sysdeps-gl $(STAMP)
 	$(PY) bench/curvature.py
 	$(PY) bench/render.py
 	$(PY) bench/look.py
+
+# not part of make test (CI): applies each mutant of tools/mutant_list.py to a temporary
+# copy and runs its tests; MUTANTS_ARGS="--jobs 2" or "--only 'shader-*'" to narrow it
+MUTANTS_ARGS ?= --jobs 1
+mutants: sysdeps-test $(STAMP)
+	$(PY) tools/mutants.py $(MUTANTS_ARGS)
 
 data: $(STAMP)
 	$(PY) data/make_meshes.py
