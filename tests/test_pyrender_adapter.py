@@ -135,6 +135,11 @@ def test_ink_textures_clamp_and_no_mipmaps(session):
 
 
 def test_context_creation_failure_is_a_backend_error(adapter, monkeypatch):
+    """...and it leaves the renderers already open working (EGL's display is shared by the
+    whole process: a half-made context must not terminate it under them)."""
+    sphere = inkedu.data.load("sphere")
+    live = inkedu.InkRenderer(40, 40)  # first: it chooses the backend before pyrender is imported
+    before = live.render(sphere, mode="contour")
     import pyrender
     import pyrender.offscreen
 
@@ -149,6 +154,10 @@ def test_context_creation_failure_is_a_backend_error(adapter, monkeypatch):
         adapter.GLSession(16, 16)
     with pytest.raises(BackendError):
         inkedu.InkRenderer(16, 16)
+    try:
+        np.testing.assert_array_equal(live.render(sphere, mode="contour"), before)
+    finally:
+        live.close()
 
 
 def test_gl_failure_during_a_frame_is_a_backend_error(session, monkeypatch):

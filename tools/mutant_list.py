@@ -183,6 +183,9 @@ MUTANTS = [
     M("adapter-nearest-is-linear", "inkedu/render/pyrender_adapter.py",
       '{"linear": GL.GL_LINEAR, "nearest": GL.GL_NEAREST}[filter]',
       '{"linear": GL.GL_LINEAR, "nearest": GL.GL_LINEAR}[filter]', PIXELS + " -k nearest"),
+    M("adapter-egl-display-unguarded", "inkedu/render/pyrender_adapter.py",
+      "    _patch_egl_platform(platform)\n    try:\n", "    try:\n",
+      "tests/test_pyrender_adapter.py -k 'creation or closing_one'"),
     M("adapter-outline-culls-back-faces", "inkedu/render/pyrender_adapter.py", "GL.glCullFace(GL.GL_FRONT)",
       "GL.glCullFace(GL.GL_BACK)", PIXELS + " -k outline"),
     # ------------------------------------------------------------------ command line

@@ -344,8 +344,19 @@ def _offscreen_renderer(width: int, height: int, platform):
     osr.viewport_width, osr.viewport_height, osr.point_size = width, height, 1.0
     osr._platform, osr._renderer = platform, None
     platform.init_context()
-    platform.make_current()
-    osr._renderer = pyrender.Renderer(width, height)
+    # before anything can fail: EGL's display is process-wide, and pyrender's own
+    # delete_context (run when a half-made platform is collected) would terminate it
+    # under every other live context
+    _patch_egl_platform(platform)
+    try:
+        platform.make_current()
+        osr._renderer = pyrender.Renderer(width, height)
+    except BaseException:
+        try:
+            platform.delete_context()
+        except Exception:
+            pass  # the context is unusable anyway; the error that matters is being raised
+        raise
     return osr
 
 
@@ -505,8 +516,6 @@ class GLSession:
                 f"{type(exc).__name__}: {exc}"
             ) from exc
         self._closed = False
-        if self.backend == "egl":
-            _patch_egl_platform(self._osr._platform)
         self.renderer = self._osr._renderer
         self.programs = InkProgramCache(self.renderer._program_cache)
         self.renderer._program_cache = self.programs
@@ -533,8 +542,12 @@ class GLSession:
             return _offscreen_renderer(self.width, self.height, _pyglet_platform(self.width, self.height))
         if self.backend == "egl":
             platform = _egl_platform_for_this_process(self.width, self.height)
-            if platform is not None:
-                return _offscreen_renderer(self.width, self.height, platform)
+            if platform is None:  # pyrender's own choice (OffscreenRenderer._create)
+                from pyrender.platforms import egl as pegl
+
+                device = pegl.get_device_by_index(int(os.environ.get("EGL_DEVICE_ID", "0")))
+                platform = pegl.EGLPlatform(self.width, self.height, device=device)
+            return _offscreen_renderer(self.width, self.height, platform)
         return pyrender.OffscreenRenderer(self.width, self.height)
 
     def _check_glsl(self):
