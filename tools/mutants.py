@@ -23,8 +23,11 @@ Usage::
     python tools/mutants.py --list           # what would run
     python tools/mutants.py --only 'shader-*' --only cli-oserror-exit
 
-Exit status 0 when no mutant survived or errored beyond ``--min-rate``
-(default 95 %), 1 otherwise, 2 on bad usage.
+Exit status 0 when the kill rate is at least ``--min-rate`` (default 95 %)
+and no mutant is an error, 1 otherwise, 2 on bad usage.  The reference data
+(``../shared``) is passed on to the copies (``INKEDU_SHARED_DIR`` when the
+checkout has no ``../shared``); a test set whose tests are all skipped is an
+error, never a survivor.
 """
 
 from __future__ import annotations
