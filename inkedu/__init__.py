@@ -39,7 +39,7 @@ _LAZY = {
 }
 _SUBMODULES = {
     "curvature", "data", "mesh", "shapes", "modes", "style", "ramp", "shading", "camera", "render",
-    "benchmark", "teaching", "batch", "doctor",
+    "benchmark", "teaching", "batch", "doctor", "exercises",
     "figures", "widgets", "cli", "errors",
 }
 

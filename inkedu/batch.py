@@ -81,6 +81,7 @@ from contextlib import ExitStack
 from pathlib import Path
 
 from .errors import InkeduError, ParameterError
+from .io import atomic_path, is_partial
 
 __all__ = [
     "MANIFEST_COLUMNS",
@@ -96,7 +97,7 @@ __all__ = [
 
 #: The manifest's columns, in order (one row per image).
 MANIFEST_COLUMNS = ("mesh", "hash", "faces", "style", "mode", "azimuth", "elevation", "distance",
-                    "size", "image", "seconds", "status", "error")
+                    "up", "size", "image", "seconds", "status", "error")
 
 #: Default view (azimuth, elevation) in degrees, as ``inkedu render``.
 DEFAULT_VIEW = (30.0, 20.0)
@@ -104,7 +105,6 @@ DEFAULT_VIEW = (30.0, 20.0)
 _MANIFEST_NAMES = {"csv": "manifest.csv", "parquet": "manifest.parquet"}
 _PROGRESS_TOPIC = "inkedu-batch-progress"
 _MAX_PIXELS = 8192
-_TMP_MARK = ".partial"
 _MANIFEST_EVERY_S = 5.0
 
 
@@ -131,6 +131,9 @@ class ManifestRow:
         Degrees.
     distance : float or None
         Camera distance; None: framed to the whole mesh (the default).
+    up : str
+        The model's up axis the views are about (``"y"``, ``"z"``, ... or
+        ``"X,Y,Z"``; see :func:`inkedu.camera.up_frame`).
     size : str
         ``"N"`` for N x N pixels, or ``"WxH"``.
     image : str
@@ -157,6 +160,7 @@ class ManifestRow:
     seconds: float | None
     status: str
     error: str = ""
+    up: str = "y"
 
     def as_dict(self) -> dict:
         """The row as a ``{column: value}`` dict (columns of :data:`MANIFEST_COLUMNS`)."""
@@ -164,7 +168,7 @@ class ManifestRow:
 
     def _params(self) -> tuple:
         return (self.mesh, self.hash, self.style, self.mode, self.azimuth, self.elevation,
-                self.distance, self.size)
+                self.distance, self.up, self.size)
 
 
 class BatchResult(list):
@@ -300,6 +304,20 @@ def _check_modes(modes) -> list[str]:
     if isinstance(modes, str) and modes.strip().lower() == "all":
         return list(NAMES)
     return _check_list(modes, "mode", NAMES, ("radial",))
+
+
+def _up_text(up) -> str:
+    """The manifest's text for an up axis (checked): ``"y"``, ``"-z"``, or ``"X,Y,Z"``."""
+    from .camera import up_frame
+
+    up_frame(up)  # ParameterError when it is no axis
+    if isinstance(up, str):
+        return up.strip().lower().lstrip("+")
+    return ",".join(_num(float(x)) for x in up)
+
+
+def _up_value(text: str):
+    return text if not any(c.isdigit() for c in text) else tuple(float(x) for x in text.split(","))
 
 
 def _check_views(views) -> list[tuple]:
@@ -483,28 +501,6 @@ def _folders(sources, taken: dict[str, str]) -> dict[str, str]:
 # --------------------------------------------------------------------------
 # files
 # --------------------------------------------------------------------------
-def _write_atomically(path: Path, write) -> Path:
-    """Call ``write(tmp)`` for a temporary file beside ``path``, then rename it to ``path``.
-
-    The temporary name keeps the suffix (writers pick the format from it)
-    and starts with a dot: ``.<stem>.<random>.partial<suffix>``.  On any
-    error the temporary file is removed and the error raised again.
-    (To be replaced by ``inkedu.io.atomic_write``.)
-    """
-    path = Path(path)
-    tmp = path.with_name(f".{path.stem}.{os.getpid()}-{secrets.token_hex(4)}{_TMP_MARK}{path.suffix}")
-    try:
-        write(tmp)
-        os.replace(tmp, path)
-    except BaseException:
-        try:
-            tmp.unlink()
-        except OSError:
-            pass
-        raise
-    return path
-
-
 def _remove_stale_temporaries(folder: Path) -> None:
     """Delete temporary files an interrupted (killed) run left in ``folder``."""
     try:
@@ -512,7 +508,7 @@ def _remove_stale_temporaries(folder: Path) -> None:
     except OSError:
         return
     for e in entries:
-        if e.name.startswith(".") and _TMP_MARK + "." in e.name and e.is_file(follow_symlinks=False):
+        if is_partial(e.name) and e.is_file(follow_symlinks=False):
             try:
                 os.unlink(e.path)
             except OSError:
@@ -545,7 +541,7 @@ def _parse_row(d: dict, where) -> ManifestRow:
             style=str(d["style"]), mode=str(d["mode"]), azimuth=float(d["azimuth"]),
             elevation=float(d["elevation"]), distance=opt_float(d["distance"]),
             size=str(d["size"]), image=str(d["image"]), seconds=opt_float(d["seconds"]),
-            status=str(d["status"]), error=str(d.get("error") or ""))
+            status=str(d["status"]), error=str(d.get("error") or ""), up=str(d.get("up") or "y"))
     except (KeyError, TypeError, ValueError) as exc:
         raise InkeduError(f"{where} is not an inkedu batch manifest ({type(exc).__name__}: {exc}); "
                           "move it away, or rerun with --force to start a new one") from None
@@ -606,7 +602,8 @@ def _write_manifest(out: Path, rows, fmt: str) -> Path:
 
         def write(tmp):
             pq.write_table(table, tmp)
-    _write_atomically(path, write)
+    with atomic_path(path) as tmp:
+        write(tmp)
     for other in _MANIFEST_NAMES.values():  # one manifest per folder
         if other != path.name and (out / other).exists():
             (out / other).unlink()
@@ -652,7 +649,8 @@ def _error_text(exc: BaseException) -> str:
 def _row(job, img, **kw) -> dict:
     d = dict(mesh=job["source"], hash=job["hash"], faces=None, style=img["style"], mode=img["mode"],
              azimuth=img["azimuth"], elevation=img["elevation"], distance=img["distance"],
-             size=_size_text(job["size"]), image=img["image"], seconds=None, status="failed", error="")
+             size=_size_text(job["size"]), image=img["image"], seconds=None, status="failed", error="",
+             up=job["up"])
     d.update(kw)
     return d
 
@@ -694,12 +692,13 @@ def _render_mesh_job(job: dict) -> list[dict]:
             () if img["distance"] is None else (img["distance"],))
         try:
             cam = cameras.get(view)
-            if cam is None:
-                cam = cameras[view] = figures.camera_for(mesh, view)
+            if cam is None:  # framed as `inkedu render` frames it
+                w, h = job["size"]
+                cam = cameras[view] = figures.camera_for(mesh, view, aspect=w / h, up=_up_value(job["up"]))
             pixels = _render_image(renderer, mesh, img["mode"], cam, img["style"])
             path = out / img["image"]
             path.parent.mkdir(parents=True, exist_ok=True)
-            _write_atomically(path, lambda tmp, px=pixels: figures.save_image(px, tmp))
+            figures.save_image(pixels, path)  # atomic (inkedu.io)
             status, error = "ok", ""
         except Exception as exc:  # noqa: BLE001
             status, error = "failed", _error_text(exc)
@@ -891,7 +890,7 @@ def _matches(old: ManifestRow | None, new: ManifestRow, out: Path) -> bool:
 
 
 def render_collection(inputs, out, *, modes=("radial",), styles=("line",), views=None, size=512,
-                      workers=None, scheduler=None, client=None, force=False, progress=None,
+                      up="y", workers=None, scheduler=None, client=None, force=False, progress=None,
                       manifest="auto") -> BatchResult:
     """Render meshes x views x modes x styles to PNG files, in parallel, resumably.
 
@@ -913,6 +912,9 @@ def render_collection(inputs, out, *, modes=("radial",), styles=("line",), views
         (30, 20).  Degrees.
     size : int or (width, height)
         Image size in pixels.
+    up : str or (3,) float
+        The meshes' up axis (``"y"``, ``"z"``, ...; :func:`inkedu.camera.up_frame`).
+        Each image is framed as ``inkedu render`` frames it (tightly).
     workers : int, optional
         Worker processes of the local cluster (default: one per core).
         Only without ``scheduler`` and ``client``.
@@ -955,6 +957,7 @@ def render_collection(inputs, out, *, modes=("radial",), styles=("line",), views
     styles = _check_styles(styles)
     views = _check_views(views)
     wh = _check_size(size)
+    up_text = _up_text(up)
     fmt = _manifest_format(manifest)
     if client is not None and scheduler is not None:
         raise ParameterError("give either a client or a scheduler address, not both")
@@ -1001,7 +1004,7 @@ def render_collection(inputs, out, *, modes=("radial",), styles=("line",), views
                 for view in views:
                     dist = view[2] if len(view) > 2 else None
                     row = ManifestRow(mesh=source, hash=digest, faces=None, style=style, mode=mode,
-                                      azimuth=view[0], elevation=view[1], distance=dist,
+                                      azimuth=view[0], elevation=view[1], distance=dist, up=up_text,
                                       size=_size_text(wh),
                                       image=f"{folders[source]}/{image_name(style, mode, view)}",
                                       seconds=None, status="failed", error=err)
@@ -1018,7 +1021,7 @@ def render_collection(inputs, out, *, modes=("radial",), styles=("line",), views
                                            elevation=row.elevation, distance=dist, image=row.image))
         if images:
             jobs.append(dict(run=run, job=len(jobs), source=source, hash=digest, outdir=os.fspath(out),
-                             size=wh, images=images, bytes=_source_size(source)))
+                             size=wh, up=up_text, images=images, bytes=_source_size(source)))
     jobs.sort(key=lambda j: -j["bytes"])  # biggest first: better balance at the end
 
     state = {"rendered": 0, "failed": failed_now, "dirty": failed_now > 0, "last": time.monotonic(),

@@ -12,6 +12,7 @@
     inkedu batch models/ extra/*.obj -o drawings --modes radial,mean --views 8
     inkedu demo [-o out/demo_compare.png]
     inkedu doctor [--json]
+    inkedu tutorials [DIR] [--force]       (the notebooks, default ./inkedu-tutorials)
 
 ``MESH`` is a mesh file (anything trimesh reads: OBJ, PLY, STL, OFF, GLB...)
 or the name of a bundled mesh (``inkedu.data.names()``); an existing file
@@ -27,8 +28,11 @@ Conventions:
   status 2 for bad usage (unknown mode, bad option value, unsupported
   suffix) or 1 for a failure at run time (unreadable mesh, no OpenGL,
   existing or unwritable output);  ``--debug`` shows the full traceback;
-* long work (turntables, many panels, meshes above 100K faces) shows a
-  progress bar on stderr; ``--quiet`` hides it.
+* long work (turntables, many panels, loading, curvature and smoothing of
+  big meshes) shows a progress bar on stderr; ``--quiet`` hides all of them;
+* outputs are written atomically (a temporary file beside the target,
+  then renamed): Ctrl-C (exit 130) or SIGTERM (exit 143) leaves either the
+  old file or the new one, never a partial file.
 
 Examples
 --------
@@ -41,11 +45,14 @@ torus.png
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import os
+import signal
 import sys
 from pathlib import Path
 
+from . import _progress as _bars
 from . import modes as _modes
 from .errors import InkeduError, ParameterError
 
@@ -55,8 +62,38 @@ __all__ = ["main", "build_parser"]
 #: Default output of ``inkedu demo`` (used by ``make demo``).
 DEMO_OUTPUT = Path("out") / "demo_compare.png"
 DEMO_MESH = "vase"
+#: The hero figure of ``inkedu demo`` (beside its output): these meshes in these styles.
+DEMO_HERO_MESHES = ("mountain", "rock", "vase")
+DEMO_HERO_STYLES = ("paper", "line", "wash")
 
-EXIT_OK, EXIT_RUNTIME, EXIT_USAGE, EXIT_INTERRUPTED = 0, 1, 2, 130
+EXIT_OK, EXIT_RUNTIME, EXIT_USAGE, EXIT_INTERRUPTED, EXIT_TERMINATED = 0, 1, 2, 130, 143
+
+
+class _Terminated(BaseException):
+    """Raised by the SIGTERM handler of :func:`main`: unwinds through every ``finally``."""
+
+
+def _on_sigterm(signum, frame):
+    raise _Terminated()
+
+
+@contextlib.contextmanager
+def _sigterm_unwinds():
+    """While the block runs, SIGTERM raises :class:`_Terminated` (main thread only).
+
+    Python's default for SIGTERM is to die on the spot, which would leave the
+    temporary file of a save behind; raising instead runs the ``finally``
+    blocks (and :mod:`inkedu.io`'s clean-up) before ``main`` returns 143.
+    """
+    try:
+        previous = signal.signal(signal.SIGTERM, _on_sigterm)
+    except (ValueError, OSError, AttributeError):  # not the main thread / no SIGTERM here
+        yield
+        return
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, previous)
 
 
 class CLIError(InkeduError):
@@ -150,11 +187,36 @@ def _mode_list(text: str) -> list[str]:
     return items
 
 
+def _style_list(text: str) -> list[str]:
+    items = [s.strip() for s in text.split(",") if s.strip()]
+    if not items:
+        raise argparse.ArgumentTypeError("give at least one style, e.g. paper,line,wash")
+    for s in items:
+        _style_name(s)
+    return items
+
+
 def _name_list(text: str) -> list[str]:
     items = [s.strip() for s in text.split(",") if s.strip()]
     if not items:
         raise argparse.ArgumentTypeError("give at least one mesh")
     return items
+
+
+def _up(text: str):
+    """``--up``: an axis name (y, z, x, -y, -z, -x) or X,Y,Z."""
+    from .camera import up_frame
+
+    t = text.strip().lower()
+    value = t if not any(c.isdigit() for c in t) else tuple(p for p in t.replace(";", ",").split(","))
+    try:
+        if isinstance(value, tuple):
+            value = tuple(float(p) for p in value)
+        up_frame(value)
+    except (ValueError, ParameterError):
+        raise argparse.ArgumentTypeError(
+            f"--up is y, z, x (or -y, -z, -x) or three numbers X,Y,Z; got {text!r}") from None
+    return value
 
 
 def _view(text: str):
@@ -259,6 +321,13 @@ def _orbit_args(p, *, azimuth=True):
                    help="camera elevation, degrees (default: 20)")
     p.add_argument("--distance", type=_float("--distance", positive=True), default=None,
                    metavar="D", help="camera distance (default: frame the whole mesh)")
+    _up_arg(p)
+
+
+def _up_arg(p):
+    p.add_argument("--up", type=_up, default="y", metavar="AXIS",
+                   help="the model's up axis: y (default), z (most scans and CAD models), x, "
+                        "-y, -z, -x, or X,Y,Z")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -294,6 +363,9 @@ def build_parser() -> argparse.ArgumentParser:
     _look(p, single_mode=False, size_default=384)
     p.add_argument("--view", type=_view, action="append", default=None, metavar="AZ,EL[,D]",
                    help="a camera view, repeatable: one row per view (default: 30,20)")
+    p.add_argument("--styles", type=_style_list, default=None, metavar="S1,S2,...",
+                   help="columns of styles (presets, e.g. paper,line,wash) for each mode, instead of --style")
+    _up_arg(p)
     p.add_argument("--title", default=None, help="a title line above the grid")
     p.add_argument("--dpi", type=_float("--dpi", positive=True), default=None,
                    help="dots per inch (default: 100, one image pixel per figure pixel)")
@@ -355,7 +427,9 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("demo", help="the main demo: a bundled mesh in every mode", epilog=_EPILOG,
                        description=f"Render a bundled mesh ({DEMO_MESH}) in every mode into one "
-                                   f"comparison figure (default {DEMO_OUTPUT}) and print its path.")
+                                   f"comparison figure (default {DEMO_OUTPUT}), and the hero figure "
+                                   f"({', '.join(DEMO_HERO_MESHES)} in the {', '.join(DEMO_HERO_STYLES)} styles) "
+                                   "beside it as <name>_styles.png; print both paths.")
     p.add_argument("--mesh", default=DEMO_MESH, help=f"mesh file or bundled name (default: {DEMO_MESH})")
     p.add_argument("-s", "--size", type=_size, default=320, metavar="N|WxH", help="panel size")
     _output(p, default=DEMO_OUTPUT, what=f"figure file (default: {DEMO_OUTPUT})")
@@ -368,6 +442,7 @@ def build_parser() -> argparse.ArgumentParser:
                                    "for help. Exit status 0 when a backend works, 1 otherwise.")
     p.add_argument("--json", action="store_true", help="print the report as JSON")
     _common(p, sub=True)
+    _add_tutorials(sub)
     return parser
 
 
@@ -397,6 +472,7 @@ def _batch_parser(sub):
                    help="worker processes of the local cluster (default: one per core)")
     w.add_argument("--scheduler", default=None, metavar="ADDRESS",
                    help="use the running dask cluster at ADDRESS (tcp://host:port)")
+    _up_arg(p)
     p.add_argument("--manifest", choices=("auto", "csv", "parquet"), default="auto",
                    help="manifest format (default: parquet when pyarrow is installed, else csv)")
     p.add_argument("-f", "--force", action="store_true",
@@ -474,7 +550,19 @@ def _progress(args):
 
 
 def _done(path: Path) -> int:
-    print(os.fspath(path))
+    """Print the path written (the file is complete by now), whatever stdout can encode."""
+    text = os.fspath(path)
+    enc = getattr(sys.stdout, "encoding", None) or "utf-8"
+    try:
+        text.encode(enc)
+    except (UnicodeEncodeError, LookupError):  # e.g. PYTHONIOENCODING=ascii, a non-ASCII name
+        text = text.encode(enc if enc else "ascii", errors="backslashreplace").decode(enc, errors="replace")
+    except UnicodeError:  # pragma: no cover - exotic codecs
+        text = ascii(text)[1:-1]
+    try:
+        print(text)
+    except UnicodeError:  # pragma: no cover - a stream that still refuses
+        print(ascii(text)[1:-1])
     return EXIT_OK
 
 
@@ -490,7 +578,7 @@ def _cmd_render(args) -> int:
     img, _ms = figures.still(mesh, args.mode, (args.azimuth, args.elevation, args.distance)
                              if args.distance else (args.azimuth, args.elevation),
                              size=args.size, style=style, supersample=args.supersample,
-                             antialias=args.antialias, warmup=False)
+                             antialias=args.antialias, warmup=False, up=args.up)
     _prepare_output(out)
     figures.save_image(img, out)
     return _done(out)
@@ -510,7 +598,7 @@ def _cmd_compare(args) -> int:
     out = _check_output(args.output, figures.FIGURE_FORMATS, args.force, "a figure")
     fig = figures.compare(args.mesh, modes=args.modes, views=args.view, style=_style(args), size=args.size,
                           supersample=args.supersample, antialias=args.antialias, title=args.title,
-                          progress=_progress(args))
+                          progress=_progress(args), up=args.up, styles=args.styles)
     return _save_figure(fig, out, args.dpi)
 
 
@@ -522,7 +610,7 @@ def _cmd_breakdown(args) -> int:
         raise ParameterError(f"mode {args.mode} has a single pass; use one of {', '.join(_modes.CURVATURE_NAMES)}")
     view = (args.azimuth, args.elevation) + ((args.distance,) if args.distance else ())
     fig = figures.breakdown(args.mesh, args.mode, view, _style(args), args.size,
-                            supersample=args.supersample, antialias=args.antialias)
+                            supersample=args.supersample, antialias=args.antialias, up=args.up)
     return _save_figure(fig, out, args.dpi)
 
 
@@ -533,7 +621,7 @@ def _cmd_ramps(args) -> int:
     view = (args.azimuth, args.elevation) + ((args.distance,) if args.distance else ())
     fig = figures.ramp_gallery(args.mesh, None, args.mode, view, args.size,
                                supersample=args.supersample, antialias=args.antialias,
-                               progress=_progress(args))
+                               progress=_progress(args), up=args.up, styles=args.styles)
     return _save_figure(fig, out, args.dpi)
 
 
@@ -547,16 +635,12 @@ def _cmd_turntable(args) -> int:
     frames = figures.turntable_frames(mesh, args.mode, args.frames, size=args.size,
                                       elevation=args.elevation, start_azimuth=args.start_azimuth,
                                       distance=args.distance, style=style, supersample=args.supersample,
-                                      antialias=args.antialias, progress=not args.quiet)
+                                      antialias=args.antialias, progress=not args.quiet, up=args.up)
     _prepare_output(out)
-    tmp = out.with_name(f".{out.stem}.partial{out.suffix}")
-    try:
-        figures.write_animation(tmp, frames, args.fps)
-        os.replace(tmp, out)
+    try:  # atomic: a temporary file beside ``out``, removed on any failure or signal
+        figures.write_animation(out, frames, args.fps)
     finally:
         frames.close()
-        if tmp.exists():
-            tmp.unlink()
     return _done(out)
 
 
@@ -578,7 +662,7 @@ def _cmd_batch(args) -> int:
 
     result = batch.render_collection(
         args.inputs, args.output, modes=args.modes, styles=args.styles,
-        views=args.views if args.views is not None else args.view, size=args.size,
+        views=args.views if args.views is not None else args.view, size=args.size, up=args.up,
         workers=args.workers, scheduler=args.scheduler, force=args.force,
         progress=_progress(args), manifest=args.manifest)
     for line in result.summary().splitlines():
@@ -591,22 +675,51 @@ def _cmd_demo(args) -> int:
     from . import figures
 
     out = _check_output(args.output, figures.FIGURE_FORMATS, args.force, "a figure")
+    hero = _check_output(out.with_name(f"{out.stem.removesuffix('_compare')}_styles{out.suffix}"),
+                         figures.FIGURE_FORMATS, args.force, "a figure")
     fig = figures.compare(args.mesh, modes=list(_modes.NAMES), size=args.size,
                           title=f"inkedu · {Path(str(args.mesh)).stem} in every mode",
                           progress=_progress(args))
-    return _save_figure(fig, out, None)
+    _save_figure(fig, out, None)
+    fig = figures.compare(list(DEMO_HERO_MESHES), modes=["radial"], styles=list(DEMO_HERO_STYLES),
+                          size=args.size, title="inkedu · the paper's method, pen and ink, ink wash",
+                          progress=_progress(args))
+    return _save_figure(fig, hero, None)
 
 
 def _cmd_doctor(args) -> int:
     from . import doctor
 
     return doctor.run(as_json=args.json)
+# ---- inkedu tutorials: copy the notebook series (self-contained; the work is inkedu.teaching.copy_tutorials)
+def _add_tutorials(sub):
+    from .teaching import DEFAULT_TUTORIALS_DIR
+
+    p = sub.add_parser("tutorials", help="copy the tutorial notebooks into a folder", epilog=_EPILOG,
+                       description="Copy the tutorial series (notebooks, their .py sources, README) into DIR "
+                                   f"(default ./{DEFAULT_TUTORIALS_DIR}) and print the folder; open it with "
+                                   "'jupyter lab DIR'. Files already there are kept unless --force is given.")
+    p.add_argument("dir", metavar="DIR", nargs="?", default=None,
+                   help=f"destination folder (default: ./{DEFAULT_TUTORIALS_DIR})")
+    p.add_argument("-f", "--force", action="store_true", help="overwrite notebooks already in DIR")
+    _common(p, sub=True)
+
+
+def _cmd_tutorials(args) -> int:
+    from .teaching import DEFAULT_TUTORIALS_DIR, copy_tutorials
+
+    written = copy_tutorials(args.dir, force=args.force)
+    print(Path(args.dir or DEFAULT_TUTORIALS_DIR))
+    if not getattr(args, "quiet", False):
+        print(f"inkedu: copied {len(written)} files; open them with: jupyter lab "
+              f"{args.dir or DEFAULT_TUTORIALS_DIR}", file=sys.stderr)
+    return EXIT_OK
 
 
 _COMMANDS = {
     "render": _cmd_render, "compare": _cmd_compare, "breakdown": _cmd_breakdown,
     "ramps": _cmd_ramps, "turntable": _cmd_turntable, "bench": _cmd_bench, "batch": _cmd_batch,
-    "demo": _cmd_demo, "doctor": _cmd_doctor,
+    "demo": _cmd_demo, "doctor": _cmd_doctor, "tutorials": _cmd_tutorials,
 }
 
 
@@ -627,7 +740,16 @@ def main(argv=None) -> int:
     -------
     int
         Exit status: 0 success, 1 run-time error, 2 usage error, 130
-        interrupted. Errors are printed as one line on stderr.
+        interrupted (Ctrl-C), 143 terminated (SIGTERM). Errors are printed as
+        one line on stderr.
+
+    Notes
+    -----
+    While a command runs, SIGTERM is turned into a clean exit (status 143)
+    that runs every clean-up: an output being written is either complete
+    or absent, never a partial file (see :mod:`inkedu.io`).  With
+    ``--quiet`` no progress bar is drawn, including those of steps the
+    command does not call directly (curvature computed by the renderer).
     """
     parser = build_parser()
     try:
@@ -637,13 +759,20 @@ def main(argv=None) -> int:
     if not args.command:
         return _error("choose a command: " + ", ".join(_COMMANDS) + " (see 'inkedu --help')", EXIT_USAGE)
     debug = bool(getattr(args, "debug", False))
+    quiet = bool(getattr(args, "quiet", False))
     try:
-        return _COMMANDS[args.command](args)
+        with _sigterm_unwinds(), (_bars.silenced() if quiet else contextlib.nullcontext()):
+            return _COMMANDS[args.command](args)
     except KeyboardInterrupt:
         if debug:
             raise
         print("inkedu: interrupted", file=sys.stderr)
         return EXIT_INTERRUPTED
+    except _Terminated:
+        if debug:
+            raise
+        print("inkedu: terminated (SIGTERM); no partial output left", file=sys.stderr)
+        return EXIT_TERMINATED
     except ParameterError as exc:
         if debug:
             raise

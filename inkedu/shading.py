@@ -43,6 +43,7 @@ from . import modes as _modes
 __all__ = [
     "AUTO_GAIN_VIEWS",
     "AUTO_GAIN_MIN_NDOTV",
+    "AUTO_GAIN_MAX_VERTICES",
     "toon_intensity",
     "map_value",
     "auto_gain",
@@ -57,6 +58,10 @@ AUTO_GAIN_VIEWS = tuple([(1, 0, 0), (-1, 0, 0), (0, 1, 0), (0, -1, 0), (0, 0, 1)
                         + [(sx, sy, sz) for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)])
 #: ``n·v`` above which a vertex counts as seen by one of :data:`AUTO_GAIN_VIEWS`.
 AUTO_GAIN_MIN_NDOTV = 0.05
+#: Above this many vertices the view-dependent gain looks at every k-th vertex
+#: only (a fixed stride, so it stays deterministic): a percentile of 250,000
+#: samples is as good as of millions, and 14 views of a 5M mesh took seconds.
+AUTO_GAIN_MAX_VERTICES = 250_000
 
 
 # --------------------------------------------------------------------------------------
@@ -185,7 +190,8 @@ def mode_values(curv, mode: str) -> np.ndarray:
 
     View-independent modes: the mode's curvature at every vertex, times
     ``R^p``.  Radial: ``D_w k_r · R²`` at the vertices facing each of the
-    :data:`AUTO_GAIN_VIEWS` (14 views around the mesh), pooled.
+    :data:`AUTO_GAIN_VIEWS` (14 views around the mesh), pooled; on meshes
+    above :data:`AUTO_GAIN_MAX_VERTICES` vertices, at every k-th vertex.
 
     Parameters
     ----------
@@ -202,11 +208,15 @@ def mode_values(curv, mode: str) -> np.ndarray:
     m = _modes.get(mode)
     R = curv.length ** m.value_power
     if m.view_dependent:
+        from .curvature.view import per_view
+
         center, radius = bounding_sphere(curv.vertices)
+        step = -(-len(curv) // AUTO_GAIN_MAX_VERTICES)
+        soa = curv.soa() if step == 1 else {k: a[::step] for k, a in curv.soa().items()}
         vals = []
         for d in AUTO_GAIN_VIEWS:
             d = np.asarray(d, float) / np.linalg.norm(d)
-            pv = curv.per_view(center + 3.0 * radius * d)
+            pv = per_view(soa, center + 3.0 * radius * d, curv.feature_size)
             vals.append(pv.dwkr[pv.ndotv > AUTO_GAIN_MIN_NDOTV])
         return np.concatenate(vals) * R
     return np.asarray(getattr(curv, m.value)) * R

@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import ParameterError
-from ._common import ANIMATION_FORMATS, DEFAULT_VIEW, as_uint8_image, check_count, check_modes, progress_bar
+from ._common import ANIMATION_FORMATS, DEFAULT_VIEW, as_uint8_image, check_count, check_modes, check_size, progress_bar
 from ._sources import resolve_mesh
 from ._stills import StillRenderer
 
@@ -39,7 +39,7 @@ def _require_ffmpeg():
 
 def turntable_frames(mesh, mode="mean", frames=72, *, size=512, elevation=DEFAULT_VIEW[1],
                      start_azimuth=0.0, distance=None, style=None, supersample=1, antialias=True,
-                     progress=None, **overrides):
+                     progress=None, up="y", **overrides):
     """Yield the frames of a full turn about the vertical axis.
 
     Parameters
@@ -53,7 +53,10 @@ def turntable_frames(mesh, mode="mean", frames=72, *, size=512, elevation=DEFAUL
     elevation, start_azimuth : float
         Degrees.
     distance : float, optional
-        Camera distance; default: the orbit's framing.
+        Camera distance; default: the orbit's framing (the bounding sphere fits
+        at every azimuth, so the object does not jump).
+    up : str or (3,) float
+        The axis the turn is about (``"y"``, ``"z"``, ...; :func:`inkedu.camera.up_frame`).
     style, supersample, antialias, **overrides
         As in :func:`compare`.
     progress : bool, optional
@@ -69,12 +72,14 @@ def turntable_frames(mesh, mode="mean", frames=72, *, size=512, elevation=DEFAUL
     mode = check_modes([mode])[0]
     frames = check_count(frames, "frames", maximum=10_000)
     m, _ = resolve_mesh(mesh)
+    w, h = check_size(size)
     bar = progress_bar(frames, "turntable", True if progress is None else progress, unit="frame")
     try:
         with StillRenderer(size, supersample, antialias) as sr:
             for i in range(frames):
                 az = float(start_azimuth) + 360.0 * i / frames
-                cam = orbit(m, azimuth=az, elevation=float(elevation), distance=distance)
+                cam = orbit(m, azimuth=az, elevation=float(elevation), distance=distance, up=up,
+                            aspect=w / h)
                 img, _ = sr.render(m, mode, cam, style, **overrides)
                 bar.update(1)
                 yield img
@@ -96,6 +101,10 @@ def write_animation(path, frames: Iterable, fps: float = 24.0) -> int:
         Frames per second. GIF stores delays in 1/100 s, so its rate is
         rounded to that.
 
+    The file is written atomically (:mod:`inkedu.io`): until the last frame
+    is in, ``path`` is untouched, and an interrupted or failed write leaves
+    no partial file behind.
+
     Returns
     -------
     int
@@ -116,6 +125,8 @@ def write_animation(path, frames: Iterable, fps: float = 24.0) -> int:
         raise ParameterError(f"fps must be a number, got {fps!r}") from None
     if not (0 < fps <= 1000):
         raise ParameterError(f"fps must be between 0 and 1000, got {fps}")
+    from ..io import atomic_path, atomic_write
+
     path = Path(path)
     n = 0
     shape = None
@@ -135,38 +146,40 @@ def write_animation(path, frames: Iterable, fps: float = 24.0) -> int:
         if not pics:
             raise ParameterError("no frames to write")
         duration = max(int(round(1000.0 / fps / 10.0)) * 10, 10)
-        pics[0].save(path, format="GIF", save_all=True, append_images=pics[1:], duration=duration,
-                     loop=0, optimize=False)
+        with atomic_write(path) as fh:
+            pics[0].save(fh, format="GIF", save_all=True, append_images=pics[1:], duration=duration,
+                         loop=0, optimize=False)
         return n
     import imageio.v2 as iio
 
-    writer = None
-    try:
-        for f in frames:
-            a = as_uint8_image(f, "frame")[:, :, :3]
-            if shape is None:
-                shape = a.shape
-                writer = iio.get_writer(path, format="FFMPEG", mode="I", fps=fps, codec="libx264",
-                                        quality=8, pixelformat="yuv420p", macro_block_size=1,
-                                        ffmpeg_log_level="error")
-            elif a.shape != shape:
-                raise ParameterError(f"all frames must have the same size; got {a.shape} after {shape}")
-            ph, pw = a.shape[0] % 2, a.shape[1] % 2
-            if ph or pw:
-                a = np.pad(a, ((0, ph), (0, pw), (0, 0)), constant_values=255)
-            writer.append_data(a)
-            n += 1
-    finally:
-        if writer is not None:
-            writer.close()
-    if n == 0:
-        raise ParameterError("no frames to write")
+    with atomic_path(path) as tmp:  # ffmpeg needs a file name (and picks the container by suffix)
+        writer = None
+        try:
+            for f in frames:
+                a = as_uint8_image(f, "frame")[:, :, :3]
+                if shape is None:
+                    shape = a.shape
+                    writer = iio.get_writer(tmp, format="FFMPEG", mode="I", fps=fps, codec="libx264",
+                                            quality=8, pixelformat="yuv420p", macro_block_size=1,
+                                            ffmpeg_log_level="error")
+                elif a.shape != shape:
+                    raise ParameterError(f"all frames must have the same size; got {a.shape} after {shape}")
+                ph, pw = a.shape[0] % 2, a.shape[1] % 2
+                if ph or pw:
+                    a = np.pad(a, ((0, ph), (0, pw), (0, 0)), constant_values=255)
+                writer.append_data(a)
+                n += 1
+        finally:
+            if writer is not None:
+                writer.close()
+        if n == 0:
+            raise ParameterError("no frames to write")
     return n
 
 
 def turntable(mesh, path, mode="mean", frames=72, *, fps=24.0, size=512, elevation=DEFAULT_VIEW[1],
               start_azimuth=0.0, distance=None, style=None, supersample=1, antialias=True,
-              progress=None, **overrides) -> Path:
+              progress=None, up="y", **overrides) -> Path:
     """Render a full turn of ``mesh`` and write it as GIF or MP4.
 
     Parameters
@@ -179,7 +192,7 @@ def turntable(mesh, path, mode="mean", frames=72, *, fps=24.0, size=512, elevati
     frames : int
         Frames for one full turn.
     fps : float
-    size, elevation, start_azimuth, distance, style, supersample, antialias, progress, **overrides
+    size, elevation, start_azimuth, distance, style, supersample, antialias, progress, up, **overrides
         See :func:`turntable_frames`.
 
     Returns
@@ -199,7 +212,7 @@ def turntable(mesh, path, mode="mean", frames=72, *, fps=24.0, size=512, elevati
     gen = turntable_frames(mesh, mode, frames, size=size, elevation=elevation,
                            start_azimuth=start_azimuth, distance=distance, style=style,
                            supersample=supersample, antialias=antialias, progress=progress,
-                           **overrides)
+                           up=up, **overrides)
     write_animation(path, gen, fps)
     return Path(path)
 

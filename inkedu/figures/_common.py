@@ -98,27 +98,15 @@ def as_uint8_image(img, what="image") -> np.ndarray:
 # --------------------------------------------------------------------------
 # progress
 # --------------------------------------------------------------------------
-class _NoBar:
-    def update(self, n=1):
-        pass
-
-    def set_postfix_str(self, s):
-        pass
-
-    def close(self):
-        pass
-
-
 def progress_bar(total, desc, enabled=True, unit="img"):
     """A ``tqdm.auto`` progress bar (a do-nothing object when ``enabled`` is false).
 
-    ``tqdm.auto`` draws a widget in Jupyter and a text bar on a terminal.
+    ``tqdm.auto`` draws a widget in Jupyter and a text bar on a terminal; the
+    command line's ``--quiet`` silences every bar (:mod:`inkedu._progress`).
     """
-    if not enabled:
-        return _NoBar()
-    from tqdm.auto import tqdm
+    from .. import _progress
 
-    return tqdm(total=total, desc=desc, unit=unit, leave=False, dynamic_ncols=True)
+    return _progress.bar(total, desc, progress=None if enabled else False, big=True, unit=unit)
 
 
 def auto_progress(progress, n_items, meshes) -> bool:

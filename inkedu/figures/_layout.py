@@ -244,7 +244,9 @@ def save(fig, path, dpi: float | None = None, *, metadata: dict | None = None) -
     fig : matplotlib.figure.Figure
         Typically from :func:`compare`, :func:`breakdown` or :func:`ramp_gallery`.
     path : str or os.PathLike
-        Ends in ``.png``, ``.pdf`` or ``.svg``. An existing file is replaced.
+        Ends in ``.png``, ``.pdf`` or ``.svg``. An existing file is replaced
+        atomically (:mod:`inkedu.io`): an interrupted or failed save leaves
+        it as it was.
     dpi : float, optional
         Dots per inch. Default: the figure's own dpi, which keeps panels at
         one image pixel per figure pixel (see :func:`pixel_size`).
@@ -281,10 +283,13 @@ def save(fig, path, dpi: float | None = None, *, metadata: dict | None = None) -
         raise ParameterError(f"dpi must be a number, got {dpi!r}") from None
     if not (dpi > 0 and math.isfinite(dpi)):
         raise ParameterError(f"dpi must be positive, got {dpi}")
+    from ..io import atomic_write
+
     path = Path(path)
     meta = {"Software": "inkedu"} if fmt == "png" else {"Creator": "inkedu"}
     if metadata:
         meta.update(metadata)
-    fig.savefig(path, format=fmt, dpi=dpi, facecolor=PAPER, edgecolor=PAPER,
-                transparent=False, metadata=meta)
+    with atomic_write(path) as fh:  # complete or untouched, never half a file
+        fig.savefig(fh, format=fmt, dpi=dpi, facecolor=PAPER, edgecolor=PAPER,
+                    transparent=False, metadata=meta)
     return path

@@ -71,7 +71,7 @@ class StillRenderer:
 
 
 def still(mesh, mode="radial", view=None, *, size=512, style=None, supersample=1, antialias=True,
-          warmup=True, **overrides):
+          warmup=True, up="y", **overrides):
     """Render one antialiased still.
 
     Parameters
@@ -80,7 +80,8 @@ def still(mesh, mode="radial", view=None, *, size=512, style=None, supersample=1
     mode : str
         One of :data:`inkedu.MODES`.
     view : view spec, optional
-        See :func:`camera_for`; default :data:`DEFAULT_VIEW`.
+        See :func:`camera_for`; default :data:`DEFAULT_VIEW`.  The object is
+        framed tightly (:func:`inkedu.camera.frame`).
     size : int or (width, height)
         Output size in pixels.
     style : str, InkStyle, dict or None
@@ -92,6 +93,8 @@ def still(mesh, mode="radial", view=None, *, size=512, style=None, supersample=1
     warmup : bool
         Render once before the timed frame, so the time excludes one-off
         work (curvature, upload, shader compilation).
+    up : str or (3,) float
+        The model's up axis (``"y"``, ``"z"``, ...; :func:`inkedu.camera.up_frame`).
     **overrides
         :class:`~inkedu.InkStyle` fields to change.
 
@@ -104,7 +107,8 @@ def still(mesh, mode="radial", view=None, *, size=512, style=None, supersample=1
     """
     mode = check_modes([mode])[0]
     m, _ = resolve_mesh(mesh)
-    cam = camera_for(m, view)
+    w, h = check_size(size)
+    cam = camera_for(m, view, aspect=w / h, up=up)
     with StillRenderer(size, supersample, antialias) as sr:
         if warmup:
             sr.render(m, mode, cam, style, **overrides)
@@ -120,6 +124,8 @@ def save_image(image, path) -> Path:
         ``(h, w)``, ``(h, w, 3)`` or ``(h, w, 4)``.
     path : str or os.PathLike
         ``.png``, ``.jpg``/``.jpeg``, ``.tif``/``.tiff``, ``.bmp`` or ``.webp``.
+        Written atomically (:mod:`inkedu.io`): an interrupted or failed save
+        leaves an existing file as it was.
 
     Returns
     -------
@@ -134,8 +140,11 @@ def save_image(image, path) -> Path:
             f"cannot save an image as {path.suffix or 'a file without suffix'} ({path}); "
             f"use one of {', '.join(IMAGE_FORMATS)}"
         )
+    from ..io import atomic_write
+
     a = as_uint8_image(image)
     if fmt in ("JPEG", "BMP") and a.shape[2] == 4:
         a = a[:, :, :3]
-    Image.fromarray(a).save(path, format=fmt)
+    with atomic_write(path) as fh:  # complete or untouched, never half a file
+        Image.fromarray(a).save(fh, format=fmt)
     return path
