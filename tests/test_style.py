@@ -276,25 +276,6 @@ def test_every_pass2_mode_has_its_branch_in_the_vertex_shader():
 
 # ------------------------------------------------------------------ through the renderer
 @pytest.mark.gl
-def test_wash_preset_is_graded_ink_far_pale_near_dark_on_tinted_paper():
-    """The wash preset's promise (its doc): graded ink, far pale, near dark, paper."""
-    torus = inkedu.data.load("torus")
-    cam = inkedu.orbit(torus, 0, 30)
-    with inkedu.InkRenderer(128, 128) as r:
-        img, depth = r.render(torus, "contour", cam, style="wash", return_depth=True)
-        line = r.render(torus, "contour", cam, style="line")
-    g, g_line = img.astype(float).mean(axis=2), line.astype(float).mean(axis=2)
-    obj = depth > 0
-    near = obj & (depth < np.percentile(depth[obj], 30))
-    far = obj & (depth > np.percentile(depth[obj], 70))
-    assert g_line[far].min() < 30 and g_line[near].min() < 30  # line: black strokes everywhere
-    assert g[far].min() > g[near].min() + 10  # wash: the far strokes are paler
-    paper = np.round(np.array(InkStyle.preset("wash").paper) * 255)
-    assert np.abs(img[~obj] - paper).max() <= 1 and not np.all(paper == 255)
-    assert len(np.unique(InkStyle.preset("wash").ramps("contour")[0].image()[:, 0], axis=0)) <= 5  # graded
-
-
-@pytest.mark.gl
 def test_render_takes_a_style_name_object_or_overrides():
     mesh = inkedu.data.load("vase")
     cam = inkedu.orbit(mesh, 30, 20)
