@@ -170,6 +170,11 @@ MUTANTS = [
       "    if True:", "tests/test_mesh.py -k 'seams or formats'"),
     M("mesh-merge-tolerance-absolute", "inkedu/mesh.py",
       "step = MERGE_TOLERANCE * 2.0 * half_extent(p) if len(p) else 0.0", "step = MERGE_TOLERANCE if len(p) else 0.0",
+      "tests/test_mesh.py -k 'relative or any_scale'",
+      equivalent="_merge_map is given vertices already scaled to an extent in [0.5, 1) (_normalised), so "
+                 "the relative step and the bare MERGE_TOLERANCE differ by a factor below 4: only a test "
+                 "that pins the constant itself could tell"),
+    M("mesh-merge-tolerance-loose", "inkedu/mesh.py", "MERGE_TOLERANCE = 1e-8", "MERGE_TOLERANCE = 1e-4",
       "tests/test_mesh.py -k 'relative or any_scale'"),
     M("mesh-winding-minority", "inkedu/mesh.py", "base = (flipped_area > 0.5 * total_area)",
       "base = (flipped_area < 0.5 * total_area)", "tests/test_mesh.py -k winding"),
