@@ -14,7 +14,7 @@ PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.inkedu-installed
 PYTEST_ARGS ?=
 
-.PHONY: demo test lint lab notebooks html bench sysdeps-gl sysdeps-browser sysdeps-test venv data clean help
+.PHONY: demo test lint lab notebooks html bench mutants sysdeps-gl sysdeps-browser sysdeps-test venv data clean help
 
 help:
 	@echo "make demo    every mode -> out/demo_compare.png, paper/line/wash -> out/demo_styles.png"
@@ -24,6 +24,7 @@ help:
 	@echo "make notebooks  write each tutorial .ipynb from its .py source (stable cell ids, no outputs)"
 	@echo "make html    execute the tutorials and write them as HTML with outputs to out/site/"
 	@echo "make bench   curvature and renderer benchmarks (ratios against peers)"
+	@echo "make mutants mutation check: do the tests catch tools/mutant_list.py's mistakes? (minutes)"
 
 sysdeps-gl:
 	@tools/sysdeps.sh gl
@@ -71,6 +72,12 @@ bench: sysdeps-gl $(STAMP)
 	$(PY) bench/curvature.py
 	$(PY) bench/render.py
 	$(PY) bench/look.py
+
+# not part of make test (CI): applies each mutant of tools/mutant_list.py to a temporary
+# copy and runs its tests; MUTANTS_ARGS="--jobs 2" or "--only 'shader-*'" to narrow it
+MUTANTS_ARGS ?= --jobs 1
+mutants: sysdeps-test $(STAMP)
+	$(PY) tools/mutants.py $(MUTANTS_ARGS)
 
 data: $(STAMP)
 	$(PY) data/make_meshes.py
