@@ -256,7 +256,8 @@ def test_next_render_waits_max_of_render_time_and_frame_interval(mesh, frame_s, 
     from inkedu.widgets import InkViewer
 
     stand_in = _TimedRenderer(SIZE, SIZE, frame_s)
-    v = InkViewer(mesh, mode="mean", width=SIZE, height=SIZE, renderer=stand_in, max_fps=max_fps)
+    v = InkViewer(mesh, mode="mean", width=SIZE, height=SIZE, renderer=stand_in, max_fps=max_fps,
+                  render="kernel")
     try:
         simulated_browser(v.view)
 

@@ -191,6 +191,9 @@ MUTANTS = [
       "            _patch_egl_platform(platform)\n        platform.delete_context()",
       "            pass\n        platform.delete_context()",
       "tests/test_pyrender_adapter.py -k 'creation or closing_one'"),
+    M("adapter-egl-display-unguarded-on-close", "inkedu/render/pyrender_adapter.py",
+      '        if self.backend == "egl":\n            _patch_egl_platform(self._osr._platform)\n', "",
+      "tests/test_pyrender_adapter.py -k 'closing_one or creation'"),
     M("adapter-outline-culls-back-faces", "inkedu/render/pyrender_adapter.py", "GL.glCullFace(GL.GL_FRONT)",
       "GL.glCullFace(GL.GL_BACK)", PIXELS + " -k outline"),
     # ------------------------------------------------------------------ command line

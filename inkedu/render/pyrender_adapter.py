@@ -527,6 +527,8 @@ class GLSession:
                 f"{type(exc).__name__}: {exc}"
             ) from exc
         self._closed = False
+        if self.backend == "egl":
+            _patch_egl_platform(self._osr._platform)
         self.renderer = self._osr._renderer
         self.programs = InkProgramCache(self.renderer._program_cache)
         self.renderer._program_cache = self.programs
