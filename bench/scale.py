@@ -17,13 +17,17 @@ does not count against the next):
 
 * ``load``: ``inkedu.load_mesh(path)`` — read, merge, orient, report;
 * ``curvature``: ``inkedu.curvature.compute(mesh)``;
-* ``smoothing``: ``curv.smoothed(1)`` (what the renderer does by default);
+* ``smoothing``: ``curv.smoothed(1)`` (what the renderer does by default;
+  cached on the curvature, so the frame below does not do it again);
 * ``first frame``: ``InkRenderer(1024, 1024).render(mesh, mode="radial")``,
-  curvature already cached — so it contains the renderer's own smoothing,
-  its Morton reordering (``cache_friendly_order``), the automatic gain (14
+  curvature and smoothing already cached — so it contains the renderer's
+  Morton reordering (``cache_friendly_order``), the automatic gain (14
   per-view evaluations), the GL upload and the draw.  Its parts are timed
   again on their own after the frame (``morton``, ``auto gain``) to show
   where the renderer's share goes;
+
+The total a user waits for a first picture is load + curvature + smoothing +
+first frame: that is the line the goals are checked on.
 * ``frame 2``: the next frame (only uniforms change).
 
 Imports (numpy, trimesh, scipy, inkedu) happen before the first step; the GL
@@ -133,7 +137,8 @@ def worker(path: str, size: int) -> dict:
 
     import inkedu
     from inkedu import curvature, shading
-    from inkedu.render.renderer import InkRenderer, cache_friendly_order
+    from inkedu.render.program import cache_friendly_order
+    from inkedu.render.renderer import InkRenderer
 
     row = {"steps": {}}
     exact = _reset_peak()
@@ -158,18 +163,7 @@ def worker(path: str, size: int) -> dict:
     v, f = np.asarray(mesh.vertices), np.asarray(mesh.faces)
     step("morton", lambda: cache_friendly_order(v, f))
     sm = curv.smoothed(1)
-    fields = shading.fields_from_curvature(sm)
-    center, radius = inkedu.camera.bounding_sphere(v)
-
-    def gain_views():
-        dirs = [(1, 0, 0), (-1, 0, 0), (0, 1, 0), (0, -1, 0), (0, 0, 1), (0, 0, -1)]
-        dirs += [(sx, sy, sz) for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)]
-        for d in dirs:
-            d = np.asarray(d, float) / np.linalg.norm(d)
-            shading.per_view(v, fields.normals, fields.dir_max, fields.dir_min, fields.k_max,
-                             fields.k_min, fields.dcurv, fields.feature_size, center + 3 * radius * d)
-
-    step("auto gain", gain_views)
+    step("auto gain", lambda: shading.mode_values(sm, "radial"))  # the 14 views of the automatic gain
     r.close()
     return row
 
@@ -217,9 +211,10 @@ def main(argv=None):
             os.unlink(ply)
             st = row["steps"]
             exact = row["peak_per_step"]
-            total = st["load"][0] + st["curvature"][0] + st["first frame"][0]
-            cpu = st["load"][2] + st["curvature"][2] + st["first frame"][2]
-            peak = max(st[k][1] for k in ("load", "curvature", "first frame"))
+            user = ("load", "curvature", "smoothing", "first frame")  # what a first picture waits for
+            total = sum(st[k][0] for k in user)
+            cpu = sum(st[k][2] for k in user)
+            peak = max(st[k][1] for k in user)
             print(f"\n## {row['faces']:,} faces, {row['vertices']:,} vertices\n")
             print("| step | wall time | CPU time | peak RSS during the step |")
             print("| --- | --- | --- | --- |")
@@ -227,9 +222,10 @@ def main(argv=None):
                 label = {"morton": "  (renderer part) morton order",
                          "auto gain": "  (renderer part) auto gain, 14 views",
                          "smoothing": "smoothing (1 iteration)",
-                         "first frame": "first frame (incl. smoothing, morton, gain, upload)"}.get(name, name)
+                         "first frame": "first frame (morton, gain, upload, draw)"}.get(name, name)
                 print(_fmt_row(label, *st[name], exact))
-            line = (f"load + curvature + first frame: {total:.2f} s wall ({cpu:.2f} s CPU), peak {peak:.2f} GB; "
+            line = (f"load + curvature + smoothing + first frame: {total:.2f} s wall ({cpu:.2f} s CPU), "
+                    f"peak {peak:.2f} GB; "
                     f"smoothing / curvature = {st['smoothing'][0] / st['curvature'][0]:.2f}")
             goal = GOAL.get(n)
             if goal:

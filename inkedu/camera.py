@@ -37,7 +37,7 @@ from ._scale import safe_norm
 from .errors import MeshError, ParameterError
 
 __all__ = ["DEFAULT_YFOV", "MAX_DISTANCE_RATIO", "Camera", "as_camera", "bounding_sphere", "look_at",
-           "orbit", "frame", "up_frame", "FRAME_FILL"]
+           "orbit", "frame", "up_frame", "clip_planes", "FRAME_FILL"]
 
 #: Default vertical field of view, radians (30 degrees).
 DEFAULT_YFOV = math.radians(30.0)
@@ -193,7 +193,8 @@ def bounding_sphere(mesh) -> tuple[np.ndarray, float]:
     return center, radius
 
 
-def _clip_for(position, center, radius):
+def clip_planes(position, center, radius):
+    """``(znear, zfar)`` for an eye at ``position`` that see the whole sphere (center, radius)."""
     d = safe_norm(np.asarray(position) - center)
     zfar = d + 2.0 * radius
     znear = max(d - 1.5 * radius, zfar * 1e-4)
@@ -363,7 +364,7 @@ def orbit(mesh, azimuth: float = 0.0, elevation: float = 0.0, distance: float | 
     cam_up = u
     if abs(float(np.dot(direction, u))) > 0.999:  # looking straight down/up: the front is up
         cam_up = -(sa * r + ca * f) * np.sign(float(np.dot(direction, u)))
-    znear, zfar = _clip_for(position, center, radius)
+    znear, zfar = clip_planes(position, center, radius)
     return Camera(position, center, cam_up, yfov_f, znear, zfar)
 
 
@@ -445,7 +446,7 @@ def frame(mesh, azimuth: float = 0.0, elevation: float = 0.0, *, aspect: float =
         off += (cx * zc * tx, cy * zc * ty)
     target = center + radius * (off[0] * right + off[1] * cup)
     position = target + radius * dist * back
-    znear, zfar = _clip_for(position, center, radius)
+    znear, zfar = clip_planes(position, center, radius)
     return Camera(position, target, base.up, base.yfov, znear, zfar)
 
 
@@ -484,7 +485,7 @@ def as_camera(camera, mesh=None) -> Camera:
         if mesh is not None:
             center, radius = bounding_sphere(mesh)
             dist = max(float(np.dot(center - pos, fwd)), radius * 1e-3)
-            znear, zfar = _clip_for(pos, center, radius)
+            znear, zfar = clip_planes(pos, center, radius)
         else:
             dist, znear, zfar = 1.0, 0.01, 100.0
         return Camera(pos, pos + dist * fwd, up, DEFAULT_YFOV, znear, zfar)
@@ -494,7 +495,7 @@ def as_camera(camera, mesh=None) -> Camera:
         center, radius = bounding_sphere(mesh)
         if not safe_norm(arr - center) > 1e-9 * radius:
             raise ParameterError("camera position is at the mesh's centre")
-        znear, zfar = _clip_for(arr, center, radius)
+        znear, zfar = clip_planes(arr, center, radius)
         d = arr - center
         up = (0.0, 1.0, 0.0) if abs(d[1]) < 0.999 * safe_norm(d) else (0.0, 0.0, -1.0)
         return Camera(arr, center, up, DEFAULT_YFOV, znear, zfar)

@@ -58,6 +58,7 @@ ANALYTIC = "tests/test_curvature_analytic.py tests/test_curvature_hostile.py"
 ORACLE = "tests/test_curvature_oracle.py"
 CLI = "tests/test_cli.py -m 'not gl'"
 VERT = "inkedu/render/shaders/ink.vert"
+WASH = "tests/test_inkwash.py"
 FRAG = "inkedu/render/shaders/ink.frag"
 
 MUTANTS = [
@@ -221,6 +222,48 @@ MUTANTS = [
       "az = float(start_azimuth) + 360.0 * i / max(frames - 1, 1)", "tests/test_figures.py -k turntable"),
     M("figures-still-untimed", "inkedu/figures/_stills.py", 'ms = getattr(self.r, "last_frame_ms", None)',
       "ms = None", "tests/test_figures.py -k 'supersampling or caption'"),
+    # ------------------------------------------------------------------ the ink-wash post pass (issue 11)
+    M("post-bleed-crosses-nearer-surfaces", "inkedu/render/shaders/post.frag",
+      "return clamp(2.0 - (zq - z0) * 100.0, 0.0, 1.0);", "return 1.0;", WASH + " -k agrees"),
+    M("post-edge-darkening-lightens", "inkedu/render/shaders/post.frag",
+      "c = c - c * (1.0 - c) * edge_dark * g;", "c = c + c * (1.0 - c) * edge_dark * g;", WASH + " -k agrees"),
+    M("post-far-pale-inverted", "inkedu/render/shaders/post.frag",
+      "(1.0 - (1.0 - b.r / 255.0) * (1.0 - far_pale * z), z)", "(1.0 - (1.0 - b.r / 255.0) * (1.0 - far_pale * (1.0 - z)), z)",
+      WASH + " -k 'paler or agrees'"),
+    M("post-grain-sign", "inkedu/render/shaders/post.frag",
+      "c = c - c * (1.0 - c) * grain * (1.0 - 2.0 * h);", "c = c - c * (1.0 - c) * grain * (2.0 * h - 1.0);",
+      WASH + " -k agrees"),
+    M("post-state-bleed-reach", "inkedu/render/program.py",
+      "bleed_r = max(1, int(math.floor(style.bleed_px + 0.5)))", "bleed_r = 1", WASH + " -k 'halos or post_state'"),
+    M("post-skipped-for-line", "inkedu/style.py", "POST_FIELDS = (", "POST_FIELDS = () and (",
+      WASH + " -k 'mid_tones or halos'"),
+    # ------------------------------------------------------------------ reliability (issue 15)
+    M("io-temp-left-on-error", "inkedu/io.py", "            fh.flush()\n            os.fsync(fh.fileno())\n        _commit(tmp, target)\n    except BaseException:\n        _discard(tmp)",
+      "            fh.flush()\n            os.fsync(fh.fileno())\n        _commit(tmp, target)\n    except BaseException:\n        pass",
+      "tests/test_io.py"),
+    M("io-rename-first", "inkedu/io.py", "    os.replace(tmp, target)\n    _fsync_dir(target.parent)",
+      "    _fsync_dir(target.parent)", "tests/test_io.py"),
+    M("ramp-16bit-clipped", "inkedu/ramp.py", 'if im.mode in ("I;16", "I;16L", "I;16B", "I;16N", "I", "F"):',
+      'if im.mode in ():', "tests/test_hostile.py tests/test_ramp.py -k '16 or depth or float'"),
+    # ------------------------------------------------------------------ framing and smoothing (issue 11)
+    M("camera-frame-loose", "inkedu/camera.py",
+      "need = np.maximum(np.abs(xs) / (fill * tx), np.abs(ys) / (fill * ty)) + z",
+      "need = np.maximum(np.abs(xs) / (0.7 * fill * tx), np.abs(ys) / (0.7 * fill * ty)) + z",
+      "tests/test_framing.py -k tightly"),
+    M("camera-z-up-front-flipped", "inkedu/camera.py", '"z": ((0.0, 0.0, 1.0), (0.0, -1.0, 0.0))',
+      '"z": ((0.0, 0.0, 1.0), (0.0, 1.0, 0.0))', "tests/test_framing.py -k upright"),
+    M("smooth-gaussian-weight", "inkedu/curvature/smooth.py", "1.0 - d2 * (0.32 - d2 * 0.0256)",
+      "1.0 - d2 * (0.32 + d2 * 0.0256)", "tests/test_smoothing.py -k polynomial"),
+    M("style-smooth-radius-ignored", "inkedu/curvature/_result.py",
+      "if style.smooth_radius > 0 else self", "if False else self", "tests/test_smoothing.py -k for_style"),
+    # ------------------------------------------------------------------ the browser viewer (issue 13)
+    M("webgl-no-precision", "inkedu/render/webgl.py",
+      'return "\\n".join([ES_VERSION, *_define_lines(defines, check=True), *PRECISION, *body]) + "\\n"',
+      'return "\\n".join([ES_VERSION, *_define_lines(defines, check=True), *body]) + "\\n"',
+      "tests/test_webgl_shaders.py -k header"),
+    M("viewer-browser-camera-dropped", "inkedu/widgets/_browser.py",
+      "                self.orbit_to(az, el)\n                self.zoom.value", "                pass\n                self.zoom.value",
+      "tests/test_widgets_browser.py -k comes_back"),
     # ------------------------------------------------------------------ batch, backends, doctor
     M("batch-resume-failed-rows", "inkedu/batch.py", 'old is not None and old.status == "ok" and',
       "old is not None and", "tests/test_batch.py -k resume"),

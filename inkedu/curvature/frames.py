@@ -35,6 +35,8 @@ import numpy as np
 
 __all__ = [
     "FALLBACK_NORMAL",
+    "dot3",
+    "scatter_sum",
     "vertex_normals",
     "corner_areas",
     "point_areas",
@@ -51,7 +53,8 @@ NEXT = np.array([1, 2, 0])
 
 
 # ---------------------------------------------------------------- helpers
-def _dot(ax, ay, az, bx, by, bz):
+def dot3(ax, ay, az, bx, by, bz):
+    """Dot products of vectors given as components (arrays of any one shape)."""
     return ax * bx + ay * by + az * bz
 
 
@@ -59,7 +62,7 @@ def _cross(ax, ay, az, bx, by, bz):
     return ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx
 
 
-def _scatter(index, weights, n):
+def scatter_sum(index, weights, n):
     """Sum ``weights`` into ``n`` bins (a fast ``np.add.at``)."""
     return np.bincount(index, weights=weights.ravel(), minlength=n)
 
@@ -126,8 +129,8 @@ def normal_and_area_kernel(EX, EY, EZ):
                 a = area[sel]
                 j1, j2 = NEXT[k], PREV[k]
                 # corner j1 gets -0.25 L2[j2] area / (e_k . e_j2), and vice versa
-                c1 = -0.25 * L2[j2, sel] * a / _dot(*ek, EX[j2, sel], EY[j2, sel], EZ[j2, sel])
-                c2 = -0.25 * L2[j1, sel] * a / _dot(*ek, EX[j1, sel], EY[j1, sel], EZ[j1, sel])
+                c1 = -0.25 * L2[j2, sel] * a / dot3(*ek, EX[j2, sel], EY[j2, sel], EZ[j2, sel])
+                c2 = -0.25 * L2[j1, sel] * a / dot3(*ek, EX[j1, sel], EY[j1, sel], EZ[j1, sel])
                 out[j1, sel] = c1
                 out[j2, sel] = c2
                 out[k, sel] = a - c1 - c2
@@ -200,7 +203,7 @@ def vertex_normals(vertices, faces):
     E = face_edges(*corner_positions(px, py, pz, fT))
     idx = fT.ravel()
     n = len(px)
-    s = [_scatter(idx, c, n) for c in normal_contributions(*E)]
+    s = [scatter_sum(idx, c, n) for c in normal_contributions(*E)]
     return np.stack(finish_normals(*s), axis=1)
 
 
@@ -219,7 +222,7 @@ def point_areas(vertices, faces):
     fT = np.asarray(faces, dtype=np.intp).T
     px, py, pz = _split(vertices)
     ca = corner_area_kernel(*face_edges(*corner_positions(px, py, pz, fT)))
-    return _scatter(fT.ravel(), ca, len(px))
+    return scatter_sum(fT.ravel(), ca, len(px))
 
 
 def tangent_frames(nx, ny, nz):

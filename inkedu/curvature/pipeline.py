@@ -104,9 +104,9 @@ def run(vertices, faces, progress=None):
                 cn[i, :, s:e] = c
             bar.update()
         idx = fT_all.ravel()
-        nx, ny, nz = F.finish_normals(*(F._scatter(idx, cn[i], nv) for i in range(3)))
+        nx, ny, nz = F.finish_normals(*(F.scatter_sum(idx, cn[i], nv) for i in range(3)))
         del cn
-        pa = F._scatter(idx, corner_area, nv)
+        pa = F.scatter_sum(idx, corner_area, nv)
         (ux, uy, uz), (vx, vy, vz) = F.tangent_frames(nx, ny, nz)
         inv_pa = np.divide(1.0, pa, out=np.zeros_like(pa), where=pa > 0.0)
 
@@ -131,7 +131,7 @@ def run(vertices, faces, progress=None):
             # keep what pass 3 needs (cheap to keep, costly to redo)
             saved.append((ff, (u1, v1, u2, v2), wt))
             bar.update()
-        k_max, k_min, cphi, sphi = T.diagonalize(*(F._scatter(idx, kc[i], nv) for i in range(3)))
+        k_max, k_min, cphi, sphi = T.diagonalize(*(F.scatter_sum(idx, kc[i], nv) for i in range(3)))
         del kc
         dmax = (cphi * ux + sphi * vx, cphi * uy + sphi * vy, cphi * uz + sphi * vz)
         dmin = (cphi * vx - sphi * ux, cphi * vy - sphi * uy, cphi * vz - sphi * uz)
@@ -149,7 +149,7 @@ def run(vertices, faces, progress=None):
                 np.multiply(c, w, out=cc[i, :, s:e])
             bar.update()
         saved.clear()
-        cacc = [F._scatter(idx, cc[i], nv) for i in range(4)]
+        cacc = [F.scatter_sum(idx, cc[i], nv) for i in range(4)]
         del cc, buf
     finally:
         bar.close()

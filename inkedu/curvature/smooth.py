@@ -20,6 +20,8 @@ and is omitted.  Vertices with zero total weight keep their value.
 
 from __future__ import annotations
 
+import os
+
 import numpy as np
 
 from .derivative import project_dcurv, rotate_dcurv
@@ -102,12 +104,17 @@ def smooth_tensors(normals, areas, dir_max, dir_min, k_max, k_min, dcurv, edges,
     E = len(dst)
     bounds = [(s, min(s + CHUNK, E)) for s in range(0, E, CHUNK)]
 
-    def blocks():
+    def blocks(lo, hi):
+        whole = lo == 0 and hi >= len(areas)
         for s, e in bounds:
-            yield dst[s:e], src[s:e], None
+            d, sr = dst[s:e], src[s:e]
+            if not whole:
+                keep = (d >= lo) & (d < hi)
+                d, sr = d[keep], sr[keep]
+            yield d, sr, None
 
     return _diffuse(normals, areas, dir_max, dir_min, k_max, k_min, dcurv, blocks, int(iterations),
-                    len(bounds), progress, E > 600_000)
+                    len(bounds), progress, E > 600_000, threads=E > _THREADED_PAIRS)
 
 
 #: rtsc's stand-in for a Gaussian (``diffuse.cc``): ``1 - d²(0.32 - 0.0256 d²) = (1 - 0.16 d²)²``
@@ -160,9 +167,11 @@ def gaussian_tensors(positions, normals, areas, dir_max, dir_min, k_max, k_min, 
     reach = GAUSSIAN_REACH * sigma
     itype = np.int32 if n < 2**31 else np.intp
 
-    def blocks():
+    def blocks(lo, hi):
         for s in starts:
-            e = min(s + GAUSSIAN_BLOCK, n)
+            if s + GAUSSIAN_BLOCK <= lo or s >= hi:
+                continue
+            s, e = max(s, lo), min(s + GAUSSIAN_BLOCK, n, hi)
             m = cKDTree(p[s:e]).sparse_distance_matrix(tree, reach, output_type="ndarray")
             d = m["i"].astype(itype) + s
             src = m["j"].astype(itype)
@@ -174,16 +183,30 @@ def gaussian_tensors(positions, normals, areas, dir_max, dir_min, k_max, k_min, 
                 yield d[a:a + CHUNK], src[a:a + CHUNK], g[a:a + CHUNK]
 
     return _diffuse(normals, areas, dir_max, dir_min, k_max, k_min, dcurv, blocks, 1, len(starts),
-                    progress, n > 200_000)
+                    progress, n > 200_000, threads=n > 20_000)
+
+
+#: above this many vertex pairs the average runs on several threads (NumPy releases the GIL)
+_THREADED_PAIRS = 400_000
+
+
+def _thread_count() -> int:
+    return max(1, min(os.cpu_count() or 1, 4))
 
 
 def _diffuse(normals, areas, dir_max, dir_min, k_max, k_min, dcurv, blocks, iterations, nblocks,
-             progress, big):
+             progress, big, threads=False):
     """The weighted tensor average shared by :func:`smooth_tensors` and :func:`gaussian_tensors`.
 
-    ``blocks()`` yields ``(dst, src, g)``: receiving and sending vertices of
-    a block of pairs and an extra weight per pair (None: 1).
+    ``blocks(lo, hi)`` yields ``(dst, src, g)`` for the pairs whose receiving
+    vertex is in ``[lo, hi)``, in one fixed order: receiving and sending
+    vertices of a block and an extra weight per pair (None: 1).  With
+    ``threads``, ranges of receiving vertices are summed on up to four threads;
+    every vertex still gets its terms in the same order, so the result is the
+    same bit for bit on any number of cores.
     """
+    from concurrent.futures import ThreadPoolExecutor
+
     from .. import _progress
 
     n = len(areas)
@@ -194,8 +217,47 @@ def _diffuse(normals, areas, dir_max, dir_min, k_max, k_min, dcurv, blocks, iter
     k_max = np.asarray(k_max, dtype=np.float64)
     k_min = np.asarray(k_min, dtype=np.float64)
     dcurv = np.asarray(dcurv, dtype=np.float64)
-    bar = _progress.bar(iterations * nblocks, "inkedu smoothing", progress=progress, big=big)
+    nt = _thread_count() if threads else 1
+    cuts = [n * i // nt for i in range(nt + 1)]
+    bar = _progress.bar(iterations * nblocks * nt, "inkedu smoothing", progress=progress, big=big)
     inv = ok = None
+
+    def accumulate(table, frames, lo, hi, rows):
+        """The weighted sums (``rows`` of them) for receiving vertices ``lo..hi-1``."""
+        acc = np.zeros((rows, hi - lo))
+        for d, src, g in blocks(lo, hi):
+            S = np.take(table, src, axis=0)                        # (k, 16)
+            Md = np.take(frames, d, axis=0).reshape(-1, 3, 1, 3)   # rows X, Y, N
+            # R[:, a, b] = (row a of the receiving frame) . (row b of the sending one)
+            R = _dot3(Md, S[:, :9].reshape(-1, 1, 3, 3))
+            ndot = R[:, 2, 2]
+            w = S[:, 15] * np.maximum(ndot, 0.0)
+            if g is not None:
+                w = w * g
+            den = 1.0 + ndot
+            den = np.where(den > 0.0, den, 1.0)
+            # rotate the receiving frame into the neighbour's tangent plane
+            # (trimesh2 rot_coord_sys with old normal n_dst, new normal n_src)
+            pn_u, pn_v = R[:, 0, 2], R[:, 1, 2]
+            nx_ = R[:, 2, 0] / den
+            ny_ = R[:, 2, 1] / den
+            u1 = R[:, 0, 0] - nx_ * pn_u
+            v1 = R[:, 0, 1] - ny_ * pn_u
+            u2 = R[:, 1, 0] - nx_ * pn_v
+            v2 = R[:, 1, 1] - ny_ * pn_v
+            k1, k2 = S[:, 9], S[:, 10]
+            dl = d - lo if lo else d
+            np.add.at(acc[0], dl, w * (k1 * u1 * u1 + k2 * v1 * v1))
+            np.add.at(acc[1], dl, w * (k1 * u1 * u2 + k2 * v1 * v2))
+            np.add.at(acc[2], dl, w * (k1 * u2 * u2 + k2 * v2 * v2))
+            dc = project_dcurv((S[:, 11], S[:, 12], S[:, 13], S[:, 14]), (u1, v1, u2, v2))
+            for i in range(4):
+                np.add.at(acc[3 + i], dl, w * dc[i])
+            if rows == 8:  # the weights' sum: the same every iteration
+                np.add.at(acc[7], dl, w)
+            bar.update()
+        return acc
+
     try:
         for _ in range(iterations):
             # one packed row per vertex, so a gather fetches a vertex's data at once:
@@ -204,37 +266,15 @@ def _diffuse(normals, areas, dir_max, dir_min, k_max, k_min, dcurv, blocks, iter
             table[:, 0:3], table[:, 3:6], table[:, 6:9] = dir_max, dir_min, normals
             table[:, 9], table[:, 10], table[:, 11:15], table[:, 15] = k_max, k_min, dcurv, areas
             frames = np.ascontiguousarray(table[:, :9])
-            acc = np.zeros((8 if inv is None else 7, n))
-            for d, src, g in blocks():
-                S = np.take(table, src, axis=0)                        # (k, 16)
-                Md = np.take(frames, d, axis=0).reshape(-1, 3, 1, 3)   # rows X, Y, N
-                # R[:, a, b] = (row a of the receiving frame) . (row b of the sending one)
-                R = _dot3(Md, S[:, :9].reshape(-1, 1, 3, 3))
-                ndot = R[:, 2, 2]
-                w = S[:, 15] * np.maximum(ndot, 0.0)
-                if g is not None:
-                    w = w * g
-                den = 1.0 + ndot
-                den = np.where(den > 0.0, den, 1.0)
-                # rotate the receiving frame into the neighbour's tangent plane
-                # (trimesh2 rot_coord_sys with old normal n_dst, new normal n_src)
-                pn_u, pn_v = R[:, 0, 2], R[:, 1, 2]
-                nx_ = R[:, 2, 0] / den
-                ny_ = R[:, 2, 1] / den
-                u1 = R[:, 0, 0] - nx_ * pn_u
-                v1 = R[:, 0, 1] - ny_ * pn_u
-                u2 = R[:, 1, 0] - nx_ * pn_v
-                v2 = R[:, 1, 1] - ny_ * pn_v
-                k1, k2 = S[:, 9], S[:, 10]
-                np.add.at(acc[0], d, w * (k1 * u1 * u1 + k2 * v1 * v1))
-                np.add.at(acc[1], d, w * (k1 * u1 * u2 + k2 * v1 * v2))
-                np.add.at(acc[2], d, w * (k1 * u2 * u2 + k2 * v2 * v2))
-                dc = project_dcurv((S[:, 11], S[:, 12], S[:, 13], S[:, 14]), (u1, v1, u2, v2))
-                for i in range(4):
-                    np.add.at(acc[3 + i], d, w * dc[i])
-                if inv is None:  # the weights' sum: the same every iteration
-                    np.add.at(acc[7], d, w)
-                bar.update()
+            rows = 8 if inv is None else 7
+            if nt == 1:
+                acc = accumulate(table, frames, 0, n, rows)
+            else:
+                with ThreadPoolExecutor(nt) as ex:
+                    parts = list(ex.map(accumulate, [table] * nt, [frames] * nt, cuts[:-1], cuts[1:],
+                                        [rows] * nt))
+                acc = np.concatenate(parts, axis=1)
+                del parts
             del table, frames
             if inv is None:
                 wsum = areas + acc[7]

@@ -40,7 +40,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .frames import NEXT, PREV, _dot
+from .frames import NEXT, PREV, dot3
 
 __all__ = [
     "FLIP_EPS",
@@ -88,7 +88,7 @@ def face_frames(EX, EY, EZ):
     ff = FaceFrames()
     e0 = EX[0], EY[0], EZ[0]
     e1 = EX[1], EY[1], EZ[1]
-    l0 = np.sqrt(_dot(*e0, *e0))
+    l0 = np.sqrt(dot3(*e0, *e0))
     nx = e0[1] * e1[2] - e0[2] * e1[1]
     ny = e0[2] * e1[0] - e0[0] * e1[2]
     nz = e0[0] * e1[1] - e0[1] * e1[0]
@@ -211,8 +211,8 @@ def corner_rotations(ff, NX, NY, NZ, UX, UY, UZ, v_frame, fT):
         vv = [c[fT[sel]] for c in v_frame]
         tt = [c[sel[1]] for c in t]
         bb = [c[sel[1]] for c in b]
-        u2[sel] = -_dot(*vv, *tt)
-        v2[sel] = -_dot(*vv, *bb)
+        u2[sel] = -dot3(*vv, *tt)
+        v2[sel] = -dot3(*vv, *bb)
     return u1, v1, u2, v2, nt, nb
 
 

@@ -147,11 +147,18 @@ def cache_friendly_order(positions, faces):
     v = np.asarray(positions, dtype=np.float64)
     f = np.asarray(faces, dtype=np.int64)
     m, n = len(f), len(v)
-    c = np.take(v, f, axis=0).mean(axis=1)
-    lo = c.min(axis=0)
-    span = max(float(np.ptp(c, axis=0).max()), 1e-300)
-    q = np.clip(((c - lo) / span * 1023.0).astype(np.int64), 0, 1023)
-    code = _spread_bits(q[:, 0]) | (_spread_bits(q[:, 1]) << 1) | (_spread_bits(q[:, 2]) << 2)
+    f0, f1, f2 = (np.ascontiguousarray(f[:, j]) for j in range(3))
+    # centroids one coordinate at a time (contiguous: several times faster than (m, 3) reductions);
+    # ((a + b) + c) / 3 is what mean(axis=1) computes, so the codes are the same
+    cs = []
+    for a in range(3):
+        va = np.ascontiguousarray(v[:, a])
+        cs.append((np.take(va, f0) + np.take(va, f1) + np.take(va, f2)) / 3.0)
+    los = [float(ca.min()) for ca in cs]
+    span = max(max(float(ca.max()) - lo for ca, lo in zip(cs, los)), 1e-300)
+    q = [np.clip(((ca - lo) / span * 1023.0).astype(np.int64), 0, 1023) for ca, lo in zip(cs, los)]
+    del cs
+    code = _spread_bits(q[0]) | (_spread_bits(q[1]) << 1) | (_spread_bits(q[2]) << 2)
     fb = max(1, (m - 1).bit_length())
     if 30 + fb <= 63:  # a stable argsort of the 30-bit codes, as one sort of (code, index) keys
         key = (code << fb) | np.arange(m, dtype=np.int64)

@@ -314,7 +314,7 @@ class InkViewer(KernelPath, BrowserPath, W.VBox):
     @property
     def camera(self):
         """The :class:`inkedu.Camera` the view shows now (orbit sliders, the browser's drags, pan)."""
-        from ..camera import Camera, _clip_for, bounding_sphere, orbit
+        from ..camera import Camera, bounding_sphere, clip_planes, orbit
 
         cam = orbit(self.mesh, azimuth=self.azimuth.value, elevation=self.elevation.value,
                     distance=self._base_distance_world() * self.zoom.value)
@@ -323,7 +323,7 @@ class InkViewer(KernelPath, BrowserPath, W.VBox):
         center, radius = bounding_sphere(self.mesh)
         off = np.asarray(self._pan) * radius
         pos = cam.position + off
-        znear, zfar = _clip_for(pos, center, radius)
+        znear, zfar = clip_planes(pos, center, radius)
         return Camera(pos, cam.target + off, cam.up, cam.yfov, znear, zfar)
 
     def state(self) -> dict:
