@@ -240,7 +240,8 @@ MUTANTS = [
       WASH + " -k 'mid_tones or halos'"),
     # ------------------------------------------------------------------ reliability (issue 15)
     M("io-temp-left-on-error", "inkedu/io.py",
-      "            os.fsync(fh.fileno())\n        _commit(tmp, target)\n    except BaseException:\n        _discard(tmp)",
+      "            os.fsync(fh.fileno())\n        _commit(tmp, target)\n"
+      "    except BaseException:\n        _discard(tmp)",
       "            os.fsync(fh.fileno())\n        _commit(tmp, target)\n    except BaseException:\n        pass",
       "tests/test_io.py"),
     M("io-rename-first", "inkedu/io.py", "    os.replace(tmp, target)\n    _fsync_dir(target.parent)",
