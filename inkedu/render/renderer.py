@@ -368,18 +368,21 @@ class InkRenderer:
         return g
 
     # ------------------------------------------------------------------ textures
-    def _texture(self, ramp):
-        key = (ramp.key, ramp.filter)
-        tex = self._textures.get(key)
+    def _cached_texture(self, cache: OrderedDict, key, limit: int, make) -> int:
+        """The texture of ``key`` in ``cache``, made from ``make()`` on a miss (LRU: at most ``limit`` kept)."""
+        tex = cache.get(key)
         if tex is None:
-            tex = self._session().make_texture(ramp.texture_rgb(), ramp.filter)
-            self._textures[key] = tex
-            while len(self._textures) > 16:
-                _, old = self._textures.popitem(last=False)
+            tex = cache[key] = self._session().make_texture(*make())
+            while len(cache) > limit:
+                _, old = cache.popitem(last=False)
                 self._session().delete_texture(old)
         else:
-            self._textures.move_to_end(key)
+            cache.move_to_end(key)
         return tex
+
+    def _texture(self, ramp):
+        return self._cached_texture(self._textures, (ramp.key, ramp.filter), 16,
+                                    lambda: (ramp.texture_rgb(), ramp.filter))
 
     # ------------------------------------------------------------------ render
     @_holds_context
@@ -540,16 +543,7 @@ class InkRenderer:
 
     # ------------------------------------------------------------------ post pass
     def _paper_texture(self, seed: int) -> int:
-        tex = self._paper.get(seed)
-        if tex is None:
-            tex = self._session().make_texture(_program.paper_tile(seed), "nearest")
-            self._paper[seed] = tex
-            while len(self._paper) > 4:
-                _, old = self._paper.popitem(last=False)
-                self._session().delete_texture(old)
-        else:
-            self._paper.move_to_end(seed)
-        return tex
+        return self._cached_texture(self._paper, seed, 4, lambda: (_program.paper_tile(seed), "nearest"))
 
     def _render_post(self, st, prog, return_depth, post_draw, bounds):
         """The ink draw into an offscreen target, then the post pass (``shaders/post.frag``)."""
