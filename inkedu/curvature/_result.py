@@ -291,18 +291,10 @@ class Curvature:
             return hit
         from .smooth import smooth_tensors
 
-        dmax, dmin, kmax, kmin, dc = smooth_tensors(
+        tensors = smooth_tensors(
             self.normals, self.point_areas, self.dir_max, self.dir_min,
             self.k_max, self.k_min, self.dcurv, self._edges(), iterations, progress=progress)
-        out = Curvature(
-            vertices=self.vertices, faces=self.faces, normals=self.normals,
-            point_areas=self.point_areas, k_max=kmax, k_min=kmin,
-            dir_max=dmax, dir_min=dmin, mean=0.5 * (kmax + kmin), gaussian=kmax * kmin,
-            dcurv=dc, feature_size=self.feature_size, n_dropped_faces=self.n_dropped_faces,
-            smoothing=self.smoothing + iterations)
-        out._aux["edges"] = self._edges()
-        out._aux["length"] = self.length
-        cache[iterations] = out
+        out = cache[iterations] = self._with_tensors(tensors, self.smoothing + iterations)
         return out
 
     def diffused(self, sigma, progress=None):
@@ -339,19 +331,24 @@ class Curvature:
             return hit
         from .smooth import gaussian_tensors
 
-        dmax, dmin, kmax, kmin, dc = gaussian_tensors(
+        tensors = gaussian_tensors(
             self.vertices, self.normals, self.point_areas, self.dir_max, self.dir_min,
             self.k_max, self.k_min, self.dcurv, sigma, progress=progress)
+        out = cache[sigma] = self._with_tensors(tensors, self.smoothing)
+        return out
+
+    def _with_tensors(self, tensors, smoothing: int) -> Curvature:
+        """The same mesh with new ``(dir_max, dir_min, k_max, k_min, dcurv)``; what only the mesh decides is shared."""
+        dmax, dmin, kmax, kmin, dc = tensors
         out = Curvature(
             vertices=self.vertices, faces=self.faces, normals=self.normals,
             point_areas=self.point_areas, k_max=kmax, k_min=kmin,
             dir_max=dmax, dir_min=dmin, mean=0.5 * (kmax + kmin), gaussian=kmax * kmin,
             dcurv=dc, feature_size=self.feature_size, n_dropped_faces=self.n_dropped_faces,
-            smoothing=self.smoothing)
+            smoothing=smoothing)
         out._aux["length"] = self.length
         if "edges" in self._aux:
             out._aux["edges"] = self._aux["edges"]
-        cache[sigma] = out
         return out
 
     def for_style(self, style):
