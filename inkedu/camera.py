@@ -56,6 +56,17 @@ def _coincide(a, b) -> bool:
     return not d > _COINCIDE_RTOL * size
 
 
+def _positive(value, name) -> float:
+    """``value`` as a finite float > 0, or a ParameterError naming ``name``."""
+    try:
+        f = float(value)
+    except (TypeError, ValueError) as exc:
+        raise ParameterError(f"{name} must be a positive number, got {value!r}") from exc
+    if not (math.isfinite(f) and f > 0.0):
+        raise ParameterError(f"{name} must be a positive number, got {value!r}")
+    return f
+
+
 def _vec3(value, name) -> np.ndarray:
     try:
         arr = np.asarray(value, dtype=float).reshape(-1)
@@ -336,22 +347,11 @@ def orbit(mesh, azimuth: float = 0.0, elevation: float = 0.0, distance: float | 
     if not (0.0 < yfov_f < math.pi):
         raise ParameterError(f"yfov is in radians, in (0, pi); got {yfov!r}")
     if distance is None:
-        if not (math.isfinite(margin_f) and margin_f > 0.0):
-            raise ParameterError(f"margin must be a positive number, got {margin!r}")
-        try:
-            aspect_f = float(aspect)
-        except (TypeError, ValueError) as exc:
-            raise ParameterError(f"aspect (width / height) is a number, got {aspect!r}") from exc
-        if not (math.isfinite(aspect_f) and aspect_f > 0.0):
-            raise ParameterError(f"aspect (width / height) must be positive, got {aspect!r}")
+        margin_f = _positive(margin, "margin")
+        aspect_f = _positive(aspect, "aspect (width / height)")
         half = 0.5 * yfov_f if aspect_f >= 1.0 else math.atan(aspect_f * math.tan(0.5 * yfov_f))
         distance = margin_f * radius / math.sin(half)
-    try:
-        distance = float(distance)
-    except (TypeError, ValueError) as exc:
-        raise ParameterError(f"distance must be a positive number, got {distance!r}") from exc
-    if not (math.isfinite(distance) and distance > 0):
-        raise ParameterError(f"distance must be a positive number, got {distance!r}")
+    distance = _positive(distance, "distance")
     if distance > MAX_DISTANCE_RATIO * radius:
         raise ParameterError(
             f"distance {distance:.3g} is {distance / radius:.3g} times the mesh's radius "
@@ -409,15 +409,14 @@ def frame(mesh, azimuth: float = 0.0, elevation: float = 0.0, *, aspect: float =
     >>> bool(np.linalg.norm(cam.position - cam.target) < np.linalg.norm(wide.position - wide.target))
     True
     """
+    aspect = _positive(aspect, "aspect (width / height)")
     try:
-        aspect = float(aspect)
-        fill = float(fill)
+        fill_f = float(fill)
     except (TypeError, ValueError) as exc:
-        raise ParameterError(f"aspect and fill are numbers, got {aspect!r}, {fill!r}") from exc
-    if not (math.isfinite(aspect) and aspect > 0):
-        raise ParameterError(f"aspect (width / height) must be positive, got {aspect!r}")
-    if not (0.0 < fill < 1.0):
+        raise ParameterError(f"fill is a fraction of the panel in (0, 1), got {fill!r}") from exc
+    if not (0.0 < fill_f < 1.0):
         raise ParameterError(f"fill is a fraction of the panel in (0, 1), got {fill!r}")
+    fill = fill_f
     base = orbit(mesh, azimuth, elevation, yfov=yfov, up=up, aspect=aspect)
     center, radius = bounding_sphere(mesh)
     v = _vertices_of(mesh)
