@@ -488,12 +488,11 @@ def _check_output(path: Path, suffixes, force: bool, what: str) -> Path:
 
     Has no side effect; :func:`_prepare_output` creates missing folders.
     """
+    from .figures import format_for
+
     path = Path(path).expanduser()
+    format_for(path, suffixes, what)
     suffix = path.suffix.lower()
-    if suffix not in suffixes:
-        raise ParameterError(
-            f"cannot write {what} as {suffix or 'a file without suffix'} ({path}); "
-            f"use {', '.join(sorted(set(suffixes)))}")
     if path.is_dir():
         raise CLIError(f"{path} is a folder; give a file name such as {path / ('out' + suffix)}")
     if path.exists() and not force:

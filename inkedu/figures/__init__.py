@@ -82,6 +82,7 @@ from ._common import (
                       check_count,
                       check_modes,
                       check_size,
+                      format_for,
                       progress_bar,
 )
 from ._layout import LayoutMetrics, figure_format, grid, layout_metrics, pixel_size, save, to_array
@@ -101,6 +102,7 @@ __all__ = [
     "to_array",
     "save",
     "figure_format",
+    "format_for",
     "resolve_mesh",
     "resolve_meshes",
     "camera_for",

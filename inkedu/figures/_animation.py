@@ -8,20 +8,23 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import ParameterError
-from ._common import ANIMATION_FORMATS, DEFAULT_VIEW, as_uint8_image, check_count, check_modes, check_size, progress_bar
+from ._common import (
+    ANIMATION_FORMATS,
+    DEFAULT_VIEW,
+    as_uint8_image,
+    check_count,
+    check_modes,
+    check_size,
+    format_for,
+    progress_bar,
+)
 from ._sources import resolve_mesh
 from ._stills import StillRenderer
 
 
 def animation_format(path) -> str:
     """The animation format for ``path``'s suffix (ParameterError for others, or MP4 without ffmpeg)."""
-    suffix = Path(path).suffix.lower()
-    if suffix not in ANIMATION_FORMATS:
-        raise ParameterError(
-            f"cannot write an animation as {suffix or 'a file without suffix'} ({path}); "
-            f"use {' or '.join(ANIMATION_FORMATS)}"
-        )
-    fmt = ANIMATION_FORMATS[suffix]
+    fmt = format_for(path, ANIMATION_FORMATS, "an animation")
     if fmt == "mp4":
         _require_ffmpeg()
     return fmt

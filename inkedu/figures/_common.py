@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 
 from .. import modes as _modes
@@ -31,6 +33,22 @@ MAX_PIXELS = 8192
 
 #: above this many faces a mesh counts as "big" and gets a progress bar
 BIG_MESH_FACES = 100_000
+
+
+def format_for(path, formats, what) -> str:
+    """The format of ``path`` from its suffix (any case), one of ``formats``' values.
+
+    ``formats`` maps lower-case suffixes to formats (:data:`FIGURE_FORMATS`,
+    :data:`ANIMATION_FORMATS`, :data:`IMAGE_FORMATS`); ``what`` names the
+    file in the message (``"a figure"``).  Other suffixes raise a
+    ParameterError that lists the allowed ones.
+    """
+    suffix = Path(path).suffix
+    fmt = formats.get(suffix.lower())
+    if fmt is None:
+        raise ParameterError(f"cannot write {what} as {suffix or 'a file without suffix'} ({path}); "
+                             f"use one of {', '.join(formats)}")
+    return fmt
 
 
 def check_size(size, what="size") -> tuple[int, int]:

@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import ParameterError
-from ._common import DEFAULT_DPI, FIGURE_FORMATS, INK, PAPER, as_uint8_image
+from ._common import DEFAULT_DPI, FIGURE_FORMATS, INK, PAPER, as_uint8_image, format_for
 
 
 @dataclass(frozen=True)
@@ -227,13 +227,7 @@ def to_array(fig, dpi: float | None = None) -> np.ndarray:
 
 
 def figure_format(path) -> str:
-    suffix = Path(path).suffix.lower()
-    if suffix not in FIGURE_FORMATS:
-        raise ParameterError(
-            f"cannot save a figure as {suffix or 'a file without suffix'!s} ({path}); "
-            f"use one of {', '.join(FIGURE_FORMATS)}"
-        )
-    return FIGURE_FORMATS[suffix]
+    return format_for(path, FIGURE_FORMATS, "a figure")
 
 
 def save(fig, path, dpi: float | None = None, *, metadata: dict | None = None) -> Path:

@@ -8,7 +8,7 @@ import numpy as np
 
 from .. import modes as _modes
 from ..errors import ParameterError
-from ._common import IMAGE_FORMATS, MAX_PIXELS, as_uint8_image, check_count, check_modes, check_size
+from ._common import IMAGE_FORMATS, MAX_PIXELS, as_uint8_image, check_count, check_modes, check_size, format_for
 from ._sources import camera_for, resolve_mesh
 
 
@@ -134,12 +134,7 @@ def save_image(image, path) -> Path:
     from PIL import Image
 
     path = Path(path)
-    fmt = IMAGE_FORMATS.get(path.suffix.lower())
-    if fmt is None:
-        raise ParameterError(
-            f"cannot save an image as {path.suffix or 'a file without suffix'} ({path}); "
-            f"use one of {', '.join(IMAGE_FORMATS)}"
-        )
+    fmt = format_for(path, IMAGE_FORMATS, "an image")
     from ..io import atomic_write
 
     a = as_uint8_image(image)
